@@ -1,0 +1,41 @@
+# Every external dependency of faultbench is found here, and only here.
+# All come from Debian packages installed by ci/install-deps.
+
+find_package(PkgConfig REQUIRED)
+
+# Bullet in double precision. Its CMake config uses relative paths, so it is
+# taken from pkg-config as an IMPORTED target; the .pc file defines
+# BT_USE_DOUBLE_PRECISION, without which the float headers would silently
+# mismatch the float64 libraries' ABI.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+if(NOT BULLET_CFLAGS MATCHES "BT_USE_DOUBLE_PRECISION")
+  message(FATAL_ERROR "bullet-float64.pc does not define BT_USE_DOUBLE_PRECISION")
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(urdfdom REQUIRED)
+find_package(orocos_kdl REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# urdfdom exports targets but no include directories on them.
+if(NOT TARGET faultbench_urdfdom)
+  add_library(faultbench_urdfdom INTERFACE)
+  target_include_directories(faultbench_urdfdom SYSTEM INTERFACE ${urdfdom_INCLUDE_DIRS})
+  target_link_libraries(faultbench_urdfdom INTERFACE ${urdfdom_LIBRARIES})
+endif()
+
+# orocos_kdl's config provides the `orocos-kdl` target and include dirs.
+if(NOT TARGET faultbench_kdl)
+  add_library(faultbench_kdl INTERFACE)
+  target_include_directories(faultbench_kdl SYSTEM INTERFACE ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(faultbench_kdl INTERFACE ${orocos_kdl_LIBRARIES})
+endif()
+
+if(FAULTBENCH_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+endif()
+if(FAULTBENCH_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()

@@ -1,0 +1,1 @@
+# install/export rules: added once the library has its public targets

@@ -1,0 +1,1 @@
+# controllers: added by the controller work (issue 3)

@@ -1,0 +1,1 @@
+# faults: added by the work-cell and fault work (issue 4)
