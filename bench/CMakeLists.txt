@@ -1,8 +1,13 @@
-# faultbench::core — the library: world, model, sensing, trace and (later)
-# task, runner, metrics, safety, golden comparison and report.
+# faultbench::core — the library: robot description, KDL model, Bullet world,
+# sensing, trace, run loop; later task, runner, metrics, safety, golden
+# comparison and report. The CLI in cli/ is a thin main over it.
 add_library(faultbench_core
   src/error.cpp
+  src/kdl_model.cpp
+  src/physics_world.cpp
   src/reference.cpp
+  src/robot_description.cpp
+  src/world.cpp
 )
 add_library(faultbench::core ALIAS faultbench_core)
 target_compile_features(faultbench_core PUBLIC cxx_std_20)
@@ -11,4 +16,10 @@ target_include_directories(faultbench_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(faultbench_core
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE faultbench_warnings)
+  PRIVATE PkgConfig::BULLET faultbench_urdfdom faultbench_kdl faultbench_warnings)
+target_compile_definitions(faultbench_core PRIVATE
+  FAULTBENCH_DATA_DIR="${PROJECT_SOURCE_DIR}")
+
+if(FAULTBENCH_BUILD_TESTS)
+  add_subdirectory(test)
+endif()

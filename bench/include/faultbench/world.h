@@ -1,0 +1,130 @@
+// The bench world of one run: the Panda with its drill in Bullet, the work
+// cell, gravity compensation and joint friction applied by the bench, and the
+// robot's sensing at the 1 kHz control rate.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "faultbench/kdl_model.h"
+#include "faultbench/physics_world.h"
+#include "faultbench/robot_description.h"
+#include "faultbench/robot_model.h"
+#include "faultbench/robot_state.h"
+
+namespace faultbench {
+
+/// Joint friction applied by the bench (Bullet does not apply URDF damping or
+/// friction, BULLET-NOTES §1): viscous d·q̇ plus Gaz et al.'s sigmoid
+/// τ_f = φ1/(1+exp(-φ2(q̇+φ3))) - φ1/(1+exp(-φ2 φ3)), zero at rest.
+struct JointFriction {
+  /// Viscous coefficient per joint, N·m·s/rad.
+  Vector7 viscous_nm_s_per_rad = Vector7::Zero();
+  /// Sigmoid parameters per joint (N·m, s/rad, rad/s); all zero = off.
+  Vector7 phi1 = Vector7::Zero(), phi2 = Vector7::Zero(), phi3 = Vector7::Zero();
+
+  /// Identified friction of the Panda (Gaz et al. 2019, RA-L, Table "friction
+  /// parameters"), no extra viscous term.
+  static JointFriction Gaz2019();
+  /// No friction at all (for energy-conservation tests).
+  static JointFriction None() { return {}; }
+
+  /// Friction torque opposing motion at joint velocity dq, N·m (positive
+  /// along +dq; the bench subtracts it).
+  Vector7 Torque(const Vector7& dq) const;
+};
+
+/// Everything that defines a World. Fixed for a run.
+struct WorldConfig {
+  /// The robot URDF (default: the repository's urdf/panda_drill.urdf).
+  std::filesystem::path urdf_path;
+  std::string base_link = "panda_link0";
+  /// Frame of the TCP (bit tip). The tool is the last actuated body.
+  std::string tcp_frame = "tcp";
+  /// Control period, s (the Panda's 1 kHz).
+  double control_dt_s = 1e-3;
+  /// Physics steps per control tick. The controller's torque is held (zero
+  /// order) for the whole tick; friction and contacts act at physics rate.
+  int physics_substeps = 2;
+  /// Initial joint positions (at rest), rad.
+  Vector7 q_initial = Vector7::Zero();
+  /// Static boxes of the work cell.
+  std::vector<StaticBox> boxes;
+  JointFriction friction = JointFriction::Gaz2019();
+  /// Apply g(q) as the real robot does internally. Off only in tests.
+  bool gravity_compensation = true;
+  PhysicsSettings physics;
+};
+
+/// Force on one static body of the work cell during the last control tick.
+struct ContactChannel {
+  std::string name;
+  /// Mean force the robot exerts on the body over the tick (impulse / tick),
+  /// world frame, N.
+  Eigen::Vector3d force_n = Eigen::Vector3d::Zero();
+  /// Largest |force| of any physics step of the tick, N (peak-preserving).
+  double peak_force_n = 0.0;
+};
+
+/// The Panda world of one run. Created fresh per run; never reused.
+class World {
+ public:
+  /// Loads the URDF, builds the physics and the KDL model, puts the arm at
+  /// rest at q_initial. Throws InputError for bad configuration.
+  explicit World(const WorldConfig& config);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  /// Sensed state at the start of the current tick.
+  const RobotState& state() const { return state_; }
+  /// Model quantities at the current state.
+  const RobotModel& model() const { return model_; }
+
+  /// Advances one control tick with the controller's torque (on top of the
+  /// bench's gravity compensation) held for the tick.
+  void Step(const Vector7& tau_controller_nm);
+
+  /// Contact channels of the last tick, in the order of WorldConfig::boxes.
+  const std::vector<ContactChannel>& channels() const { return channels_; }
+
+  /// Robot kinetic energy from Bullet's link velocities, J.
+  double kinetic_energy_j() const;
+  /// Power the controller's torque injected during the last tick, W
+  /// (∫τᵀq̇ dt over the tick / tick, from the physics' velocities).
+  double controller_power_w() const { return controller_power_w_; }
+  /// Work done by the controller's torque since the start, J.
+  double controller_work_j() const { return controller_work_j_; }
+  /// Total torque applied at the joints during the last tick (controller +
+  /// gravity compensation), N·m.
+  const Vector7& applied_torque_nm() const { return applied_torque_nm_; }
+
+  const WorldConfig& config() const { return config_; }
+  const RobotDescription& robot() const { return robot_; }
+  PhysicsWorld& physics() { return *physics_; }
+  KdlModel& kdl() { return *kdl_; }
+
+ private:
+  void Sense(const Vector6& wrench_impulse, const Vector7& friction_mean);
+
+  WorldConfig config_;
+  RobotDescription robot_;
+  std::unique_ptr<PhysicsWorld> physics_;
+  std::unique_ptr<KdlModel> kdl_;
+  std::vector<int> box_ids_;
+  int tool_id_ = 0;
+  RobotState state_;
+  RobotModel model_;
+  std::vector<ContactChannel> channels_;
+  Vector7 applied_torque_nm_ = Vector7::Zero();
+  double controller_power_w_ = 0.0;
+  double controller_work_j_ = 0.0;
+  long long tick_ = 0;
+};
+
+/// Path of the repository's Panda + drill URDF.
+std::filesystem::path DefaultUrdfPath();
+
+}  // namespace faultbench
