@@ -3,3 +3,5 @@ faultbench_add_test(robot_description_test SOURCES robot_description_test.cpp
   LIBS faultbench::core)
 faultbench_add_test(kdl_model_test SOURCES kdl_model_test.cpp
   LIBS faultbench::core PkgConfig::BULLET)
+faultbench_add_test(physics_world_test SOURCES physics_world_test.cpp
+  LIBS faultbench::core)
