@@ -2,11 +2,16 @@
 # sensing, trace, run loop; later task, runner, metrics, safety, golden
 # comparison and report. The CLI in cli/ is a thin main over it.
 add_library(faultbench_core
+  src/demo.cpp
   src/error.cpp
   src/kdl_model.cpp
   src/physics_world.cpp
   src/reference.cpp
   src/robot_description.cpp
+  src/run_loop.cpp
+  src/sha256.cpp
+  src/trace.cpp
+  src/work_cell.cpp
   src/world.cpp
 )
 add_library(faultbench::core ALIAS faultbench_core)
@@ -19,6 +24,11 @@ target_link_libraries(faultbench_core
   PRIVATE PkgConfig::BULLET faultbench_urdfdom faultbench_kdl faultbench_warnings)
 target_compile_definitions(faultbench_core PRIVATE
   FAULTBENCH_DATA_DIR="${PROJECT_SOURCE_DIR}")
+
+# The command-line tool: a thin main over the library.
+add_executable(faultbench cli/main.cpp)
+target_link_libraries(faultbench PRIVATE faultbench::core CLI11::CLI11 faultbench_warnings)
+target_compile_definitions(faultbench PRIVATE FAULTBENCH_VERSION="${PROJECT_VERSION}")
 
 if(FAULTBENCH_BUILD_TESTS)
   add_subdirectory(test)

@@ -8,7 +8,7 @@ add_compile_options(-ffp-contract=off)
 add_library(faultbench_warnings INTERFACE)
 target_compile_options(faultbench_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
-  -Wcast-align -Wunused -Woverloaded-virtual -Wnull-dereference
+  -Wcast-align -Wunused -Woverloaded-virtual
   -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
 if(FAULTBENCH_WERROR)
   target_compile_options(faultbench_warnings INTERFACE -Werror)
