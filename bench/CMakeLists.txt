@@ -33,3 +33,9 @@ target_compile_definitions(faultbench PRIVATE FAULTBENCH_VERSION="${PROJECT_VERS
 if(FAULTBENCH_BUILD_TESTS)
   add_subdirectory(test)
 endif()
+
+if(FAULTBENCH_BUILD_BENCHMARKS)
+  add_executable(control_tick_benchmark benchmark/control_tick_benchmark.cpp)
+  target_link_libraries(control_tick_benchmark PRIVATE faultbench::core benchmark::benchmark
+                        faultbench_warnings)
+endif()

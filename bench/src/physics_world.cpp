@@ -109,10 +109,6 @@ struct PhysicsWorld::Impl {
     shapes.push_back(std::move(compound));
     return raw;
   }
-
-  void UpdateKinematics() const {
-    multibody->forwardKinematics(scratch_q, scratch_v3);
-  }
 };
 
 PhysicsWorld::PhysicsWorld(const RobotDescription& robot, const PhysicsSettings& settings)
@@ -303,8 +299,9 @@ Eigen::Isometry3d PhysicsWorld::FramePose(const std::string& frame) const {
   const Impl& m = *impl_;
   const auto& [body, body_T_frame] = m.robot.Frame(frame);
   if (body == 0) return body_T_frame;
-  m.UpdateKinematics();
-  const Eigen::Isometry3d world_T_com = FromBt(m.multibody->getLink(body - 1).m_cachedWorldTransform);
+  // Each link collider sits on its link's principal (COM) frame and is
+  // updated by every step and by SetJointState.
+  const Eigen::Isometry3d world_T_com = FromBt(m.link_colliders[body]->getWorldTransform());
   return world_T_com * m.body_T_com[body].inverse() * body_T_frame;
 }
 

@@ -97,8 +97,10 @@ void World::Step(const Vector7& tau_controller_nm) {
     // to move the positions (semi-implicit Euler: the new velocity).
     work += tau_controller_nm.dot(Vector7(physics_->JointVelocities())) * dt;
 
+    if (physics_->contacts().empty()) continue;
     const Eigen::Vector3d p_tcp = physics_->FramePose(config_.tcp_frame).translation();
-    std::vector<Eigen::Vector3d> step_force(channels_.size(), Eigen::Vector3d::Zero());
+    std::vector<Eigen::Vector3d>& step_force = step_force_scratch_;
+    step_force.assign(channels_.size(), Eigen::Vector3d::Zero());
     for (const ContactPoint& c : physics_->contacts()) {
       // Wrench on the tool (robot's last body) from anything it touches.
       Eigen::Vector3d on_tool = Eigen::Vector3d::Zero();

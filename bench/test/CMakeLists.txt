@@ -7,3 +7,7 @@ faultbench_add_test(physics_world_test SOURCES physics_world_test.cpp
   LIBS faultbench::core)
 faultbench_add_test(world_test SOURCES world_test.cpp LIBS faultbench::core)
 faultbench_add_test(trace_test SOURCES trace_test.cpp LIBS faultbench::core)
+faultbench_add_test(run_loop_test SOURCES run_loop_test.cpp LIBS faultbench::core)
+faultbench_add_test(cli_test SOURCES cli_test.cpp LIBS)
+target_compile_definitions(cli_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>")
+add_dependencies(cli_test faultbench)

@@ -118,6 +118,7 @@ class World {
   RobotState state_;
   RobotModel model_;
   std::vector<ContactChannel> channels_;
+  std::vector<Eigen::Vector3d> step_force_scratch_;
   Vector7 applied_torque_nm_ = Vector7::Zero();
   double controller_power_w_ = 0.0;
   double controller_work_j_ = 0.0;
