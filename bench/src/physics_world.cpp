@@ -66,6 +66,9 @@ struct PhysicsWorld::Impl {
   std::vector<std::unique_ptr<btCollisionShape>> shapes;
   std::vector<std::unique_ptr<btMultiBodyLinkCollider>> link_colliders;
   std::vector<std::unique_ptr<btCollisionObject>> static_objects;
+  // Object id -> environment object (nullptr for robot bodies).
+  std::vector<btCollisionObject*> env_objects;
+  std::vector<bool> enabled;
   std::vector<std::unique_ptr<btMultiBodyJointLimitConstraint>> limits;
   RobotDescription robot;
   // Pose of each body's principal (Bullet link) frame in its URDF body frame.
@@ -133,12 +136,16 @@ PhysicsWorld::PhysicsWorld(const RobotDescription& robot, const PhysicsSettings&
   mb.setBaseWorldTransform(btTransform::getIdentity());
   m.body_T_com.push_back(Eigen::Isometry3d::Identity());
   m.object_names.push_back(robot.bodies[0].link);
+  m.env_objects.push_back(nullptr);
+  m.enabled.push_back(true);
   for (int i = 1; i <= n; ++i) {
     const ChainBody& body = robot.bodies[i];
     Eigen::Vector3d diagonal;
     const Eigen::Isometry3d com_frame = PrincipalFrame(body.mass, &diagonal);
     m.body_T_com.push_back(com_frame);
     m.object_names.push_back(body.link);
+    m.env_objects.push_back(nullptr);
+    m.enabled.push_back(true);
     // URDF2Bullet's joint parameters (BULLET-NOTES §1) with P the parent's
     // principal frame, C this body's, J the joint origin in the parent body.
     const Eigen::Isometry3d offA = m.body_T_com[i - 1].inverse() * body.parent_T_joint;
@@ -199,39 +206,125 @@ PhysicsWorld::PhysicsWorld(const RobotDescription& robot, const PhysicsSettings&
 PhysicsWorld::~PhysicsWorld() {
   Impl& m = *impl_;
   for (auto& limit : m.limits) m.world->removeMultiBodyConstraint(limit.get());
-  for (auto& object : m.static_objects) m.world->removeCollisionObject(object.get());
+  for (size_t id = 0; id < m.env_objects.size(); ++id) {
+    if (m.env_objects[id] != nullptr && m.enabled[id]) {
+      m.world->removeCollisionObject(m.env_objects[id]);
+    }
+  }
   for (auto& collider : m.link_colliders) m.world->removeCollisionObject(collider.get());
   m.world->removeMultiBody(m.multibody.get());
 }
 
-int PhysicsWorld::AddStaticBox(const StaticBox& box) {
-  Impl& m = *impl_;
-  if (!(box.size_m.minCoeff() > 0.0)) {
-    throw InputError("static box '" + box.name + "': size must be > 0 m in every axis");
-  }
-  if (!(box.material.stiffness_n_per_m > 0.0) || !(box.material.damping_n_s_per_m >= 0.0) ||
-      !(box.material.friction_coefficient >= 0.0)) {
-    throw InputError("static box '" + box.name +
+namespace {
+
+void CheckMaterial(const std::string& name, const ContactMaterial& material) {
+  if (!(material.stiffness_n_per_m > 0.0) || !(material.damping_n_s_per_m >= 0.0) ||
+      !(material.friction_coefficient >= 0.0)) {
+    throw InputError("object '" + name +
                      "': contact stiffness must be > 0 N/m, damping >= 0 N·s/m, friction >= 0");
   }
-  auto shape = std::make_unique<btBoxShape>(ToBt(Eigen::Vector3d(0.5 * box.size_m)));
-  shape->setMargin(kShapeMargin);
+}
+
+}  // namespace
+
+int PhysicsWorld::AddEnvironmentObject(const std::string& name,
+                                       std::unique_ptr<btCollisionShape> shape,
+                                       const Eigen::Isometry3d& pose,
+                                       const ContactMaterial& material, bool kinematic) {
+  Impl& m = *impl_;
+  CheckMaterial(name, material);
   auto object = std::make_unique<btCollisionObject>();
   object->setCollisionShape(shape.get());
-  object->setWorldTransform(ToBt(box.pose));
-  object->setCollisionFlags(object->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
-  object->setContactStiffnessAndDamping(box.material.stiffness_n_per_m,
-                                        box.material.damping_n_s_per_m);
-  object->setFriction(box.material.friction_coefficient);
+  object->setWorldTransform(ToBt(pose));
+  object->setCollisionFlags(object->getCollisionFlags() |
+                            (kinematic ? btCollisionObject::CF_KINEMATIC_OBJECT
+                                       : btCollisionObject::CF_STATIC_OBJECT));
+  object->setContactStiffnessAndDamping(material.stiffness_n_per_m, material.damping_n_s_per_m);
+  object->setFriction(material.friction_coefficient);
   object->setRestitution(0.0);
+  object->setActivationState(DISABLE_DEACTIVATION);
   const int id = static_cast<int>(m.object_names.size());
   object->setUserIndex(id);
   m.world->addCollisionObject(object.get(), btBroadphaseProxy::StaticFilter,
                               btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
-  m.object_names.push_back(box.name);
+  m.object_names.push_back(name);
+  m.env_objects.push_back(object.get());
+  m.enabled.push_back(true);
   m.shapes.push_back(std::move(shape));
   m.static_objects.push_back(std::move(object));
   return id;
+}
+
+int PhysicsWorld::AddStaticBox(const StaticBox& box) {
+  if (!(box.size_m.minCoeff() > 0.0)) {
+    throw InputError("static box '" + box.name + "': size must be > 0 m in every axis");
+  }
+  auto shape = std::make_unique<btBoxShape>(ToBt(Eigen::Vector3d(0.5 * box.size_m)));
+  shape->setMargin(kShapeMargin);
+  return AddEnvironmentObject(box.name, std::move(shape), box.pose, box.material, false);
+}
+
+int PhysicsWorld::AddKinematicCylinder(const std::string& name, double radius_m, double height_m,
+                                       const Eigen::Isometry3d& pose,
+                                       const ContactMaterial& material) {
+  if (!(radius_m > 0.0) || !(height_m > 0.0)) {
+    throw InputError("cylinder '" + name + "': radius and height must be > 0 m");
+  }
+  auto shape = std::make_unique<btCylinderShapeZ>(btVector3(radius_m, radius_m, 0.5 * height_m));
+  shape->setMargin(kShapeMargin);
+  return AddEnvironmentObject(name, std::move(shape), pose, material, true);
+}
+
+btCollisionObject* PhysicsWorld::EnvironmentObject(int object_id) const {
+  FB_CHECK(object_id >= 0 && object_id < static_cast<int>(impl_->env_objects.size()) &&
+               impl_->env_objects[object_id] != nullptr,
+           "object " << object_id << " is not an environment object");
+  return impl_->env_objects[object_id];
+}
+
+void PhysicsWorld::SetObjectPose(int object_id, const Eigen::Isometry3d& pose) {
+  btCollisionObject* object = EnvironmentObject(object_id);
+  object->setWorldTransform(ToBt(pose));
+  if (impl_->enabled[object_id]) impl_->world->updateSingleAabb(object);
+}
+
+void PhysicsWorld::SetObjectEnabled(int object_id, bool enabled) {
+  btCollisionObject* object = EnvironmentObject(object_id);
+  if (impl_->enabled[object_id] == enabled) return;
+  if (enabled) {
+    impl_->world->addCollisionObject(object, btBroadphaseProxy::StaticFilter,
+                                     btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+  } else {
+    impl_->world->removeCollisionObject(object);
+  }
+  impl_->enabled[object_id] = enabled;
+}
+
+bool PhysicsWorld::IsObjectEnabled(int object_id) const {
+  FB_CHECK(object_id >= 0 && object_id < static_cast<int>(impl_->enabled.size()), "object id");
+  return impl_->enabled[object_id];
+}
+
+void PhysicsWorld::ApplyExternalForce(int body, const Eigen::Vector3d& point_world,
+                                      const Eigen::Vector3d& force_n) {
+  FB_CHECK(body >= 1 && body <= num_joints_, "external force on body " << body);
+  btMultiBody& mb = *impl_->multibody;
+  const btVector3 com = impl_->link_colliders[body]->getWorldTransform().getOrigin();
+  const btVector3 f = ToBt(force_n);
+  mb.addLinkForce(body - 1, f);
+  mb.addLinkTorque(body - 1, (ToBt(point_world) - com).cross(f));
+}
+
+Eigen::Vector3d PhysicsWorld::PointVelocity(int body, const Eigen::Vector3d& point_world) const {
+  FB_CHECK(body >= 1 && body <= num_joints_, "point velocity of body " << body);
+  const Impl& m = *impl_;
+  std::vector<btVector3> omega(num_joints_ + 1), vel(num_joints_ + 1);
+  m.multibody->compTreeLinkVelocities(omega.data(), vel.data());
+  // compTreeLinkVelocities gives each link's COM velocities in its own frame.
+  const btTransform& world_T_com = m.link_colliders[body]->getWorldTransform();
+  const btVector3 w = world_T_com.getBasis() * omega[body];
+  const btVector3 v = world_T_com.getBasis() * vel[body];
+  return FromBt(v + w.cross(ToBt(point_world) - world_T_com.getOrigin()));
 }
 
 const std::string& PhysicsWorld::ObjectName(int object_id) const {

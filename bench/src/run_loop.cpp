@@ -55,8 +55,8 @@ std::vector<std::string> TraceColumns(const World& world, const Controller& cont
                         "m_ext_y", "m_ext_z"}) {
     c.emplace_back(n);
   }
-  for (const StaticBox& box : world.config().boxes) {
-    for (const char* axis : {"_x", "_y", "_z", "_peak"}) c.push_back("f_" + box.name + axis);
+  for (const ContactChannel& channel : world.channels()) {
+    for (const char* axis : {"_x", "_y", "_z", "_peak"}) c.push_back("f_" + channel.name + axis);
   }
   for (const char* n : {"e_kin_j", "p_ctrl_w", "w_ctrl_j"}) c.emplace_back(n);
   for (const std::string& n : controller.TelemetryNames()) c.push_back("ctl_" + n);

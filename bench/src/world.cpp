@@ -53,10 +53,7 @@ World::World(const WorldConfig& config)
   kdl_ = std::make_unique<KdlModel>(robot_, config.tcp_frame, config.physics.gravity_m_per_s2);
   physics_ = std::make_unique<PhysicsWorld>(robot_, config.physics);
   tool_id_ = PhysicsWorld::RobotObjectId(robot_.num_joints());
-  for (const StaticBox& box : config.boxes) {
-    box_ids_.push_back(physics_->AddStaticBox(box));
-    channels_.push_back(ContactChannel{box.name, Eigen::Vector3d::Zero(), 0.0});
-  }
+  for (const StaticBox& box : config.boxes) AddChannel(box.name, physics_->AddStaticBox(box));
   for (int i = 0; i < kNumJoints; ++i) {
     const ChainBody& body = robot_.bodies[i + 1];
     const double q = config.q_initial(i);
@@ -71,6 +68,28 @@ World::World(const WorldConfig& config)
 }
 
 World::~World() = default;
+
+int World::ChannelIndex(const std::string& name) const {
+  for (size_t i = 0; i < channels_.size(); ++i) {
+    if (channels_[i].name == name) return static_cast<int>(i);
+  }
+  FB_CHECK(false, "no contact channel '" << name << "'");
+  return -1;
+}
+
+void World::AddChannel(const std::string& name, int object_id) {
+  FB_CHECK(tick_ == 0, "channels must be added before the first step");
+  for (const ContactChannel& c : channels_) FB_CHECK(c.name != name, "duplicate channel " << name);
+  channels_.push_back(ContactChannel{name, Eigen::Vector3d::Zero(), 0.0});
+  channel_objects_.push_back(object_id);
+}
+
+ToolForceModel& World::AddToolForceModel(std::unique_ptr<ToolForceModel> model) {
+  AddChannel(model->name(), -1);
+  force_model_channels_.push_back(static_cast<int>(channels_.size()) - 1);
+  force_models_.push_back(std::move(model));
+  return *force_models_.back();
+}
 
 void World::Step(const Vector7& tau_controller_nm) {
   FB_CHECK(tau_controller_nm.allFinite(), "non-finite controller torque reached the world");
@@ -88,32 +107,45 @@ void World::Step(const Vector7& tau_controller_nm) {
   Vector6 wrench_impulse = Vector6::Zero();  // on the tool, about the TCP
   Vector7 friction_sum = Vector7::Zero();
   double work = 0.0;
+  std::vector<Eigen::Vector3d>& step_force = step_force_scratch_;
   for (int s = 0; s < substeps; ++s) {
+    const double t_step = static_cast<double>(tick_) * config_.control_dt_s + s * dt;
     const Vector7 dq = physics_->JointVelocities();
     const Vector7 friction = config_.friction.Torque(dq);
     friction_sum += friction;
+    step_force.assign(channels_.size(), Eigen::Vector3d::Zero());
+    const Eigen::Vector3d p_tcp = physics_->FramePose(config_.tcp_frame).translation();
+    // Bench-side force laws on the tool, from the state at the step start.
+    for (size_t m = 0; m < force_models_.size(); ++m) {
+      const AppliedForce f = force_models_[m]->Compute(*physics_, tool_id_, t_step);
+      if (f.force_n.isZero(0.0)) continue;
+      physics_->ApplyExternalForce(tool_id_, f.point_m, f.force_n);
+      wrench_impulse.head<3>() += f.force_n * dt;
+      wrench_impulse.tail<3>() += (f.point_m - p_tcp).cross(f.force_n) * dt;
+      step_force[force_model_channels_[m]] -= f.force_n;
+    }
     physics_->Step(applied_torque_nm_ - friction, dt);
     // Work of the controller's torque with the velocity the integrator used
     // to move the positions (semi-implicit Euler: the new velocity).
     work += tau_controller_nm.dot(Vector7(physics_->JointVelocities())) * dt;
 
-    if (physics_->contacts().empty()) continue;
-    const Eigen::Vector3d p_tcp = physics_->FramePose(config_.tcp_frame).translation();
-    std::vector<Eigen::Vector3d>& step_force = step_force_scratch_;
-    step_force.assign(channels_.size(), Eigen::Vector3d::Zero());
-    for (const ContactPoint& c : physics_->contacts()) {
-      // Wrench on the tool (robot's last body) from anything it touches.
-      Eigen::Vector3d on_tool = Eigen::Vector3d::Zero();
-      if (c.object_a == tool_id_) on_tool = c.force_on_a_n;
-      if (c.object_b == tool_id_) on_tool = -c.force_on_a_n;
-      wrench_impulse.head<3>() += on_tool * dt;
-      wrench_impulse.tail<3>() += (c.position_m - p_tcp).cross(on_tool) * dt;
-      // Force the robot exerts on each static body.
-      for (size_t k = 0; k < box_ids_.size(); ++k) {
-        if (c.object_a == box_ids_[k] && physics_->IsRobot(c.object_b)) {
-          step_force[k] += c.force_on_a_n;
-        } else if (c.object_b == box_ids_[k] && physics_->IsRobot(c.object_a)) {
-          step_force[k] -= c.force_on_a_n;
+    if (!physics_->contacts().empty()) {
+      const Eigen::Vector3d p_tcp_after = physics_->FramePose(config_.tcp_frame).translation();
+      for (const ContactPoint& c : physics_->contacts()) {
+        // Wrench on the tool (robot's last body) from anything it touches.
+        Eigen::Vector3d on_tool = Eigen::Vector3d::Zero();
+        if (c.object_a == tool_id_) on_tool = c.force_on_a_n;
+        if (c.object_b == tool_id_) on_tool = -c.force_on_a_n;
+        wrench_impulse.head<3>() += on_tool * dt;
+        wrench_impulse.tail<3>() += (c.position_m - p_tcp_after).cross(on_tool) * dt;
+        // Force the robot exerts on each environment channel.
+        for (size_t k = 0; k < channel_objects_.size(); ++k) {
+          if (channel_objects_[k] < 0) continue;
+          if (c.object_a == channel_objects_[k] && physics_->IsRobot(c.object_b)) {
+            step_force[k] += c.force_on_a_n;
+          } else if (c.object_b == channel_objects_[k] && physics_->IsRobot(c.object_a)) {
+            step_force[k] -= c.force_on_a_n;
+          }
         }
       }
     }

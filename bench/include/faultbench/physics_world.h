@@ -12,6 +12,8 @@
 
 #include "faultbench/robot_description.h"
 
+class btCollisionObject;
+class btCollisionShape;
 class btMultiBody;
 class btMultiBodyDynamicsWorld;
 
@@ -81,6 +83,27 @@ class PhysicsWorld {
   /// Adds a static box; returns its object id. Call before the first Step.
   int AddStaticBox(const StaticBox& box);
 
+  /// Adds a kinematic cylinder (axis = local z) whose pose the bench moves
+  /// (e.g. a screw head); returns its object id. Contacts on it have its
+  /// material's k, c and μ like a static box. Its velocity is not seen by the
+  /// solver (the bench moves it slowly, millimetres per second).
+  int AddKinematicCylinder(const std::string& name, double radius_m, double height_m,
+                           const Eigen::Isometry3d& pose, const ContactMaterial& material);
+  /// Moves a kinematic object (takes effect at the next Step).
+  void SetObjectPose(int object_id, const Eigen::Isometry3d& pose);
+  /// Removes a kinematic or static object from (or returns it to) collision.
+  void SetObjectEnabled(int object_id, bool enabled);
+  bool IsObjectEnabled(int object_id) const;
+
+  /// Adds an external force (world frame, N) on robot body `body` acting at
+  /// `point_world`, for the next Step only (Bullet clears applied forces
+  /// after every step).
+  void ApplyExternalForce(int body, const Eigen::Vector3d& point_world,
+                          const Eigen::Vector3d& force_n);
+  /// Velocity (world frame, m/s) of a point fixed to robot body `body`,
+  /// given at its current world position.
+  Eigen::Vector3d PointVelocity(int body, const Eigen::Vector3d& point_world) const;
+
   /// Object id of robot body i (0 = base, 1..n = actuated links).
   static int RobotObjectId(int body) { return body; }
   /// True if an object id belongs to the robot.
@@ -120,6 +143,11 @@ class PhysicsWorld {
   btMultiBodyDynamicsWorld* dynamics_world() const;
 
  private:
+  int AddEnvironmentObject(const std::string& name, std::unique_ptr<btCollisionShape> shape,
+                           const Eigen::Isometry3d& pose, const ContactMaterial& material,
+                           bool kinematic);
+  btCollisionObject* EnvironmentObject(int object_id) const;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
   int num_joints_ = 0;

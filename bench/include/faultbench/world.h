@@ -68,6 +68,27 @@ struct ContactChannel {
   double peak_force_n = 0.0;
 };
 
+/// A force on the tool that the bench computes itself (a human hand pushing,
+/// the screw recess centring the bit, a cam-out push), applied at a point.
+struct AppliedForce {
+  Eigen::Vector3d point_m = Eigen::Vector3d::Zero();  ///< world frame
+  Eigen::Vector3d force_n = Eigen::Vector3d::Zero();  ///< on the tool, world frame
+};
+
+/// A bench-side force law acting on the tool (the last robot body). It is
+/// evaluated before every physics step from the physics state, so it acts at
+/// the physics rate like a contact. Its force is part of the sensed external
+/// wrench, and it has its own contact channel (the force the robot exerts on
+/// the model's body, i.e. minus the returned force).
+class ToolForceModel {
+ public:
+  virtual ~ToolForceModel() = default;
+  /// Channel name (trace columns f_<name>_x/y/z/peak).
+  virtual std::string name() const = 0;
+  /// Force on the tool for the physics step starting at `time_s`.
+  virtual AppliedForce Compute(const PhysicsWorld& physics, int tool_body, double time_s) = 0;
+};
+
 /// The Panda world of one run. Created fresh per run; never reused.
 class World {
  public:
@@ -87,8 +108,21 @@ class World {
   /// bench's gravity compensation) held for the tick.
   void Step(const Vector7& tau_controller_nm);
 
-  /// Contact channels of the last tick, in the order of WorldConfig::boxes.
+  /// Contact channels of the last tick: WorldConfig::boxes in order, then
+  /// those added with AddChannel / AddToolForceModel.
   const std::vector<ContactChannel>& channels() const { return channels_; }
+  /// Index of a channel by name; throws InternalError if absent.
+  int ChannelIndex(const std::string& name) const;
+
+  /// Reports the force the robot exerts on environment object `object_id`
+  /// (added to physics() directly) as channel `name`. Before the first Step.
+  void AddChannel(const std::string& name, int object_id);
+  /// Adds a bench-side force law on the tool with its own channel. Before
+  /// the first Step. The world keeps the model alive.
+  ToolForceModel& AddToolForceModel(std::unique_ptr<ToolForceModel> model);
+
+  /// Object id of the tool body in physics().
+  int tool_object_id() const { return tool_id_; }
 
   /// Robot kinetic energy from Bullet's link velocities, J.
   double kinetic_energy_j() const;
@@ -113,7 +147,10 @@ class World {
   RobotDescription robot_;
   std::unique_ptr<PhysicsWorld> physics_;
   std::unique_ptr<KdlModel> kdl_;
-  std::vector<int> box_ids_;
+  // Per channel: the physics object id, or -1 for a tool force model.
+  std::vector<int> channel_objects_;
+  std::vector<std::unique_ptr<ToolForceModel>> force_models_;
+  std::vector<int> force_model_channels_;
   int tool_id_ = 0;
   RobotState state_;
   RobotModel model_;
