@@ -11,6 +11,8 @@ add_library(faultbench_core
   src/run_loop.cpp
   src/sha256.cpp
   src/trace.cpp
+  src/unscrew_task.cpp
+  src/unscrewing_cell.cpp
   src/work_cell.cpp
   src/world.cpp
 )

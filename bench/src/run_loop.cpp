@@ -41,7 +41,8 @@ std::optional<LimitViolation> TorqueLimitMonitor::Check(double time_s,
   return std::nullopt;
 }
 
-std::vector<std::string> TraceColumns(const World& world, const Controller& controller) {
+std::vector<std::string> TraceColumns(const World& world, const Controller& controller,
+                                      const TickHooks* hooks) {
   std::vector<std::string> c = {"t_s", "phase", "drill_on"};
   auto add_joints = [&c](const std::string& prefix) {
     for (int i = 1; i <= kNumJoints; ++i) c.push_back(prefix + std::to_string(i));
@@ -60,6 +61,9 @@ std::vector<std::string> TraceColumns(const World& world, const Controller& cont
   }
   for (const char* n : {"e_kin_j", "p_ctrl_w", "w_ctrl_j"}) c.emplace_back(n);
   for (const std::string& n : controller.TelemetryNames()) c.push_back("ctl_" + n);
+  if (hooks != nullptr) {
+    for (const std::string& n : hooks->Columns()) c.push_back(n);
+  }
   return c;
 }
 
@@ -68,7 +72,8 @@ namespace {
 // One trace row: the state at the start of the tick, what was commanded
 // during it, and what the physics measured over it.
 void FillRow(std::span<double> row, const RobotState& state, const Reference& ref,
-             const Command& command, const World& world, const RobotState& after) {
+             const Command& command, const World& world, const RobotState& after,
+             const TickHooks* hooks, size_t hook_columns) {
   size_t i = 0;
   row[i++] = state.time_s;
   row[i++] = static_cast<double>(static_cast<int>(ref.phase));
@@ -92,19 +97,24 @@ void FillRow(std::span<double> row, const RobotState& state, const Reference& re
   row[i++] = world.controller_power_w();
   row[i++] = world.controller_work_j();
   for (double v : command.telemetry) row[i++] = v;
+  if (hooks != nullptr) {
+    hooks->Fill(row.subspan(i, hook_columns));
+    i += hook_columns;
+  }
   FB_CHECK(i == row.size(), "trace row filled " << i << " of " << row.size() << " columns");
 }
 
 }  // namespace
 
 RunOutcome RunClosedLoop(World& world, Controller& controller, ReferenceSource& task,
-                         double duration_s) {
+                         double duration_s, TickHooks* hooks) {
   RunOutcome outcome;
-  outcome.trace = Trace(TraceColumns(world, controller));
+  outcome.trace = Trace(TraceColumns(world, controller, hooks));
   const double dt = world.config().control_dt_s;
   const long long ticks = std::llround(duration_s / dt);
   outcome.trace.Reserve(static_cast<size_t>(ticks));
   const size_t telemetry_size = controller.TelemetryNames().size();
+  const size_t hook_columns = hooks != nullptr ? hooks->Columns().size() : 0;
   TorqueLimitMonitor monitor(Vector7(world.robot().EffortLimits()), dt);
   auto fail = [&](RunOutcome::Status status, const std::string& message) {
     outcome.status = status;
@@ -152,9 +162,11 @@ RunOutcome RunClosedLoop(World& world, Controller& controller, ReferenceSource& 
       fail(RunOutcome::Status::kReflexStop, violation->Describe());
       break;
     }
+    if (hooks != nullptr) hooks->BeforeStep(state, ref);
     world.Step(command.tau_nm);
+    if (hooks != nullptr) hooks->AfterStep(dt);
     const RobotState& after = world.state();
-    FillRow(outcome.trace.AppendRow(), state, ref, command, world, after);
+    FillRow(outcome.trace.AppendRow(), state, ref, command, world, after, hooks, hook_columns);
     outcome.simulated_s = after.time_s;
     if (!after.q.allFinite() || !after.dq.allFinite() || !after.O_F_ext.allFinite()) {
       std::ostringstream msg;

@@ -21,6 +21,22 @@ class ReferenceSource {
   virtual Reference Next(const RobotState& state, const RobotModel& model) = 0;
 };
 
+/// What else acts every tick besides the task and the controller: the work
+/// cell's thread model, fault injectors. Optional; adds its own trace columns
+/// after the controller's telemetry.
+class TickHooks {
+ public:
+  virtual ~TickHooks() = default;
+  /// Before the tick's physics, with the tick's state and reference.
+  virtual void BeforeStep(const RobotState& state, const Reference& reference) = 0;
+  /// After the tick's physics.
+  virtual void AfterStep(double dt_s) = 0;
+  /// Names of the extra trace columns (fixed for the run).
+  virtual std::vector<std::string> Columns() const = 0;
+  /// Values of the extra columns after the tick, in Columns() order.
+  virtual void Fill(std::span<double> values) const = 0;
+};
+
 /// The Panda's torque-rate limit, N·m/s, every joint (Franka docs, "Limits
 /// for Panda"). The torque limits are the URDF efforts (87/12 N·m).
 inline constexpr double kTorqueRateLimit_nm_per_s = 1000.0;
@@ -76,12 +92,13 @@ struct RunOutcome {
 /// Names of the trace columns of a run in `world` with `controller`: the
 /// fixed bench columns (bench/README.md), one force triple and peak per
 /// work-cell body, then the controller's telemetry as `ctl_<name>`.
-std::vector<std::string> TraceColumns(const World& world, const Controller& controller);
+std::vector<std::string> TraceColumns(const World& world, const Controller& controller,
+                                      const TickHooks* hooks = nullptr);
 
 /// Runs the closed loop for `duration_s` of simulated time at the world's
 /// control period. Never throws for controller or physics failures: they end
 /// the run with a status and a message, and the trace so far is kept.
 RunOutcome RunClosedLoop(World& world, Controller& controller, ReferenceSource& task,
-                         double duration_s);
+                         double duration_s, TickHooks* hooks = nullptr);
 
 }  // namespace faultbench
