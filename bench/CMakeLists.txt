@@ -4,11 +4,13 @@
 add_library(faultbench_core
   src/demo.cpp
   src/error.cpp
+  src/fault.cpp
   src/kdl_model.cpp
   src/physics_world.cpp
   src/reference.cpp
   src/robot_description.cpp
   src/run_loop.cpp
+  src/scenario.cpp
   src/sha256.cpp
   src/trace.cpp
   src/unscrew_task.cpp

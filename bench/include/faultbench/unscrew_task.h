@@ -56,6 +56,8 @@ class UnscrewTask final : public ReferenceSource {
   Reference Next(const RobotState& state, const RobotModel& model) override;
 
   TaskPhase phase() const { return phase_; }
+  /// Time the current phase started, s.
+  double phase_start_s() const { return phase_start_s_; }
   const TaskEvents& events() const { return events_; }
   /// Screw rise the task expects from the drill's running time, m.
   double expected_rise_m() const { return expected_rise_m_; }

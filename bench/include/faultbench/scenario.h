@@ -1,0 +1,76 @@
+// A validated fault case: what one run of the suite simulates. Loaded from a
+// JSON case file (faults/cases/*.json) and immutable afterwards.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "faultbench/fault.h"
+
+namespace faultbench {
+
+/// One fault of a case: a registered injector type, its trigger and its
+/// parameters (already validated by the injector's factory).
+struct FaultSpec {
+  std::string type;
+  Trigger trigger;
+  nlohmann::json params = nlohmann::json::object();
+  /// JSON pointer of this fault in its case file, e.g. "/faults/0".
+  std::string pointer;
+};
+
+/// Which ISO/TS 15066 body area a contact channel is judged against.
+struct RegionAssignment {
+  /// Contact channel name ("human", "plate", ...).
+  std::string channel;
+  /// Body area number of ISO/TS 15066 Table A.2 (1-29), e.g. 22 = palm.
+  int area_number = 0;
+};
+
+/// A validated case.
+struct Scenario {
+  /// File it came from (every message names it).
+  std::filesystem::path source;
+  std::string name;
+  std::string description;
+  /// Simulated duration, s.
+  double duration_s = 40.0;
+  /// Parameter overrides per controller name (validated by the controller
+  /// when it is built for this case).
+  std::map<std::string, nlohmann::json> controller_overrides;
+  /// Faults in the order the case lists them.
+  std::vector<FaultSpec> faults;
+  /// Body-region assignments of contact channels.
+  std::vector<RegionAssignment> regions;
+};
+
+/// Creates fault injectors by type. The core is given one (faults/ provides
+/// the built-in registry), so it never names a concrete fault.
+class FaultRegistry {
+ public:
+  /// Builds an injector from validated (or to-be-validated) parameters.
+  /// `where` is "<file>: <json pointer>" for error messages. Throws
+  /// InputError for an unknown type or bad parameters.
+  using Factory = std::function<std::unique_ptr<FaultInjector>(
+      const Trigger& trigger, const nlohmann::json& params, const std::string& where)>;
+
+  /// Registers a type. `summary` is one line for `faultbench list`.
+  void Register(const std::string& type, const std::string& summary, Factory factory);
+  /// Types in registration order.
+  std::vector<std::string> Types() const;
+  const std::string& Summary(const std::string& type) const;
+  std::unique_ptr<FaultInjector> Create(const FaultSpec& spec, const std::string& where) const;
+  bool Has(const std::string& type) const;
+
+ private:
+  std::vector<std::string> order_;
+  std::map<std::string, std::pair<std::string, Factory>> factories_;
+};
+
+}  // namespace faultbench
