@@ -53,7 +53,8 @@ std::vector<std::string> TraceColumns(const World& world, const Controller& cont
   add_joints("tau_j");
   for (const char* n : {"tcp_x", "tcp_y", "tcp_z", "tcp_qw", "tcp_qx", "tcp_qy", "tcp_qz",
                         "ref_x", "ref_y", "ref_z", "f_ext_x", "f_ext_y", "f_ext_z", "m_ext_x",
-                        "m_ext_y", "m_ext_z"}) {
+                        "m_ext_y", "m_ext_z", "f_tool_x", "f_tool_y", "f_tool_z", "m_tool_x",
+                        "m_tool_y", "m_tool_z"}) {
     c.emplace_back(n);
   }
   for (const ContactChannel& channel : world.channels()) {
@@ -88,6 +89,7 @@ void FillRow(std::span<double> row, const RobotState& state, const Reference& re
   const Eigen::Vector3d pd = ref.O_T_d.translation();
   for (double v : {pd.x(), pd.y(), pd.z()}) row[i++] = v;
   for (int k = 0; k < 6; ++k) row[i++] = after.O_F_ext(k);
+  for (int k = 0; k < 6; ++k) row[i++] = world.true_wrench()(k);
   for (const ContactChannel& ch : world.channels()) {
     for (double v : {ch.force_n.x(), ch.force_n.y(), ch.force_n.z(), ch.peak_force_n}) {
       row[i++] = v;

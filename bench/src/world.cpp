@@ -46,6 +46,10 @@ World::World(const WorldConfig& config)
     throw InputError("world: control_dt_s = " + std::to_string(config.control_dt_s) +
                      ": must be a finite number > 0 s");
   }
+  if (!(config.wrench_observer_gain_per_s >= 0.0)) {
+    throw InputError("world: wrench_observer_gain_per_s = " +
+                     std::to_string(config.wrench_observer_gain_per_s) + ": must be >= 0 1/s");
+  }
   if (config.physics_substeps < 1) {
     throw InputError("world: physics_substeps = " + std::to_string(config.physics_substeps) +
                      ": must be >= 1");
@@ -166,7 +170,10 @@ void World::Sense(const Vector6& wrench, const Vector7& friction_mean) {
   state_.dq = physics_->JointVelocities();
   kdl_->Compute(state_.q, state_.dq, &model_);
   state_.O_T_EE = model_.O_T_EE;
-  state_.O_F_ext = wrench;
+  true_wrench_ = wrench;
+  // Exact discretisation of dF̂/dt = K_O (F − F̂) for F held over the tick.
+  const double alpha = 1.0 - std::exp(-config_.wrench_observer_gain_per_s * config_.control_dt_s);
+  state_.O_F_ext += alpha * (wrench - state_.O_F_ext);
   state_.tau_j = applied_torque_nm_ - friction_mean;
 }
 

@@ -92,10 +92,12 @@ TEST(World, PressedBitSensesTheContactForceOnBothSides) {
   ASSERT_EQ(outcome.status, RunOutcome::Status::kCompleted) << outcome.message;
   const Trace& t = outcome.trace;
   const size_t last = t.num_rows() - 1;
-  const double f_ext_z = t.at(last, t.ColumnIndex("f_ext_z"));
+  const double f_ext_z = t.at(last, t.ColumnIndex("f_tool_z"));
   const double f_bench_z = t.at(last, t.ColumnIndex("f_bench_z"));
   EXPECT_GT(f_ext_z, 5.0);
   EXPECT_NEAR(f_ext_z, -f_bench_z, 1e-9 * f_ext_z);
+  // The robot's estimate has converged to the true wrench in the static end.
+  EXPECT_NEAR(t.at(last, t.ColumnIndex("f_ext_z")), f_ext_z, 1e-6 * f_ext_z);
   // The PD pushes down (negative z) with the force the bench pushes back.
   EXPECT_NEAR(t.at(last, t.ColumnIndex("ctl_f_cmd_z_n")), -f_ext_z, 0.01 * f_ext_z);
   // Static penetration of the bit into the compliant bench is F / k.
@@ -115,6 +117,31 @@ TEST(World, TwoFreshRunsWithContactGiveIdenticalTraceHashes) {
   for (double v : a.trace.Column("f_bench_peak")) peak = std::max(peak, v);
   ASSERT_GT(peak, 1.0);
   EXPECT_EQ(a.trace.Sha256(), b.trace.Sha256());
+}
+
+TEST(World, WrenchEstimateIsAFirstOrderLowPassOfTheTrueWrench) {
+  // A constant push on the tool from t = 0: the estimate follows
+  // F (1 - exp(-K_O t)) tick by tick (exact discretisation), the true wrench
+  // is F at once.
+  struct ConstantPush final : ToolForceModel {
+    std::string name() const override { return "push"; }
+    AppliedForce Compute(const PhysicsWorld& physics, int, double) override {
+      return {physics.FramePose("tcp").translation(), Eigen::Vector3d(0, 0, 10.0)};
+    }
+  };
+  WorldConfig config;
+  config.urdf_path = DefaultUrdfPath();
+  config.q_initial = ReadyPose();
+  World world(config);
+  world.AddToolForceModel(std::make_unique<ConstantPush>());
+  const double k_o = config.wrench_observer_gain_per_s;
+  for (int k = 1; k <= 30; ++k) {
+    world.Step(Vector7::Zero());
+    EXPECT_NEAR(world.true_wrench()(2), 10.0, 1e-12);
+    EXPECT_NEAR(world.state().O_F_ext(2), 10.0 * (1.0 - std::exp(-k_o * 1e-3 * k)), 1e-12);
+  }
+  // The push is on the tool's channel with the opposite sign.
+  EXPECT_NEAR(world.channels()[world.ChannelIndex("push")].force_n.z(), -10.0, 1e-12);
 }
 
 TEST(World, RejectsInitialPoseOutsideTheJointLimits) {

@@ -53,6 +53,12 @@ struct WorldConfig {
   /// Static boxes of the work cell.
   std::vector<StaticBox> boxes;
   JointFriction friction = JointFriction::Gaz2019();
+  /// Gain K_O of the robot's external-wrench estimator, 1/s: a momentum
+  /// observer on a torque-sensing arm, whose estimate follows the true
+  /// external wrench as a first-order low-pass with bandwidth K_O
+  /// (100 1/s = 15.9 Hz, within the 50-200 1/s used with torque-sensing arms).
+  /// 0 = no estimator: the robot senses the true wrench.
+  double wrench_observer_gain_per_s = 100.0;
   /// Apply g(q) as the real robot does internally. Off only in tests.
   bool gravity_compensation = true;
   PhysicsSettings physics;
@@ -131,6 +137,9 @@ class World {
   double controller_power_w() const { return controller_power_w_; }
   /// Work done by the controller's torque since the start, J.
   double controller_work_j() const { return controller_work_j_; }
+  /// True external wrench on the tool at the TCP during the last tick (mean),
+  /// base frame; RobotState::O_F_ext is the robot's estimate of it.
+  const Vector6& true_wrench() const { return true_wrench_; }
   /// Total torque applied at the joints during the last tick (controller +
   /// gravity compensation), N·m.
   const Vector7& applied_torque_nm() const { return applied_torque_nm_; }
@@ -157,6 +166,7 @@ class World {
   std::vector<ContactChannel> channels_;
   std::vector<Eigen::Vector3d> step_force_scratch_;
   Vector7 applied_torque_nm_ = Vector7::Zero();
+  Vector6 true_wrench_ = Vector6::Zero();
   double controller_power_w_ = 0.0;
   double controller_work_j_ = 0.0;
   long long tick_ = 0;
