@@ -10,6 +10,7 @@ add_library(faultbench_core
   src/reference.cpp
   src/robot_description.cpp
   src/run_loop.cpp
+  src/runner.cpp
   src/scenario.cpp
   src/sha256.cpp
   src/trace.cpp
