@@ -1,1 +1,24 @@
-# controllers: added by the controller work (issue 3)
+# faultbench::controllers — the three controllers of the paper, the shared
+# energy tank, the strict JSON parameter layer, the registry, and the C ABI
+# plugin loader. Depends only on faultbench::core's public headers; never on
+# Bullet.
+add_library(faultbench_controllers
+  src/param_schema.cpp
+  src/spatial_spring.cpp
+  src/energy_tank.cpp
+  src/controller_fault.cpp
+  src/controller_params.cpp
+  src/energy_aware_impedance.cpp
+)
+add_library(faultbench::controllers ALIAS faultbench_controllers)
+target_compile_features(faultbench_controllers PUBLIC cxx_std_20)
+target_include_directories(faultbench_controllers PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(faultbench_controllers
+  PUBLIC faultbench::core
+  PRIVATE faultbench_warnings)
+
+if(FAULTBENCH_BUILD_TESTS)
+  add_subdirectory(test)
+endif()

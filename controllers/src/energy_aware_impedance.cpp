@@ -1,0 +1,142 @@
+#include "faultbench/energy_aware_impedance.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "controller_params.h"
+#include "faultbench/controller_fault.h"
+
+namespace faultbench {
+
+ParamSchema EnergyAwareImpedanceParams::Schema() {
+  std::vector<ParamSpec> specs = detail::StiffnessSpecs(900.0, 40.0);
+  // B_init must be > 0: eq. (17) divides by q̇ᵀ B_init q̇.
+  specs.push_back(detail::DampingSpec(0.01));
+  specs.push_back({"energy_limit_j", 0.7, 0.001, 100.0, "J",
+                   "energy bound Ē_total (eq. 4, 14)"});
+  specs.push_back({"motion_power_limit_w", 0.5, 0.0, 1000.0, "W",
+                   "power bound P̄_motion (eq. 6, 17)"});
+  for (ParamSpec& s : detail::TankSpecs()) specs.push_back(std::move(s));
+  return ParamSchema(std::move(specs));
+}
+
+EnergyAwareImpedanceParams EnergyAwareImpedanceParams::FromJson(const nlohmann::json& params,
+                                                                const std::string& source) {
+  const ParamValues v = Schema().Parse(params, source);
+  detail::CheckStiffness(v, source);
+  EnergyAwareImpedanceParams p;
+  p.stiffness_translational_n_per_m = v.Get("stiffness_translational_n_per_m");
+  p.stiffness_rotational_n_m_per_rad = v.Get("stiffness_rotational_n_m_per_rad");
+  p.stiffness_coupling_n_per_rad = v.Get("stiffness_coupling_n_per_rad");
+  p.joint_damping_n_m_s_per_rad = v.Get("joint_damping_n_m_s_per_rad");
+  p.energy_limit_j = v.Get("energy_limit_j");
+  p.motion_power_limit_w = v.Get("motion_power_limit_w");
+  p.tank = detail::TankFromValues(v, source);
+  return p;
+}
+
+double EnergyScaling(double kinetic_j, double potential_unscaled_j, double energy_limit_j,
+                     double draw_switch, double previous) {
+  // Eq. (4) with U the unscaled potential; clamped to [0, 1] (see header).
+  double lambda = 1.0;
+  if (kinetic_j + potential_unscaled_j > energy_limit_j) {
+    lambda = potential_unscaled_j > 0.0
+                 ? std::clamp((energy_limit_j - kinetic_j) / potential_unscaled_j, 0.0, 1.0)
+                 : 0.0;
+  }
+  // Eq. (14), second case: empty tank, λ may not rise above λ(t−1).
+  if (draw_switch == 0.0) lambda = std::min(lambda, previous);
+  return lambda;
+}
+
+double DampingScaling(double spring_power_w, double damping_power_w, double limit_w) {
+  // Eq. (17). With damping_power_w = 0 (q̇ = 0) P_motion = 0 <= limit_w >= 0.
+  if (spring_power_w - damping_power_w <= limit_w) return 1.0;
+  return (spring_power_w - limit_w) / damping_power_w;
+}
+
+namespace {
+
+SpatialSpring MakeSpring(const EnergyAwareImpedanceParams& p) {
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  return SpatialSpring(p.stiffness_translational_n_per_m * I,
+                       p.stiffness_rotational_n_m_per_rad * I,
+                       p.stiffness_coupling_n_per_rad * I);
+}
+
+}  // namespace
+
+EnergyAwareImpedance::EnergyAwareImpedance(const EnergyAwareImpedanceParams& params)
+    : params_(params), spring_(MakeSpring(params)), tank_(params.tank) {}
+
+std::vector<std::string> EnergyAwareImpedance::TelemetryNames() const {
+  return {"u_spring_j",       "t_kinetic_j",       "e_total_j",      "e_tank_j",
+          "p_task_w",         "tank_flow_w",       "energy_scaling", "damping_scaling",
+          "power_scaling",    "p_motion_w",        "p_motion_scaled_w",
+          "tank_draw_switch", "tank_fill_switch"};
+}
+
+void EnergyAwareImpedance::Reset(const RobotState& /*state*/, const RobotModel& /*model*/) {
+  tank_.Reset();
+  previous_energy_scaling_ = 1.0;
+}
+
+Command EnergyAwareImpedance::Update(const RobotState& state, const RobotModel& model,
+                                     const Reference& reference, double dt_s) {
+  CheckFiniteInputs(kName, state, model, reference, dt_s);
+  const Vector7& dq = state.dq;
+
+  // Unscaled spring, eq. (2)-(3), and its potential.
+  const SpringEvaluation spring = spring_.Evaluate(state.O_T_EE, reference.O_T_d);
+  const Vector6 dx = model.O_J_EE * dq;              // ẋ, TCP twist (base frame)
+  const double kinetic_j = detail::KineticEnergy(model.mass, dq);
+  const double spring_power_unscaled_w = spring.O_w_K.dot(dx);  // w_K(λ=1)·ẋ
+
+  // k of eq. (12) at the candidate λ: sign(P_task) does not depend on λ > 0.
+  const double lambda_energy =
+      EnergyScaling(kinetic_j, spring.potential_j, params_.energy_limit_j, 1.0, 1.0);
+  const double p_candidate_w = -lambda_energy * spring_power_unscaled_w;
+  const double k = TankDrawSwitch(p_candidate_w, tank_.energy_j(), params_.tank);
+  const double lambda = EnergyScaling(kinetic_j, spring.potential_j, params_.energy_limit_j,
+                                      k, previous_energy_scaling_);
+
+  // Scaled spring: G ← λG scales wrench and potential linearly.
+  const Vector6 w_K = lambda * spring.O_w_K;
+  const double potential_j = lambda * spring.potential_j;
+  const double p_task_w = -lambda * spring_power_unscaled_w;  // eq. (8): −w_K·ẋ
+
+  // Eq. (10)-(13): tank step; γ (with k) scales the spring torque, eq. (15).
+  const TankStep tank = tank_.Step(p_task_w, dt_s);
+  const double gamma = tank.power_scaling;
+  const Vector7 tau_spring = gamma * (model.O_J_EE.transpose() * w_K);
+
+  // Eq. (16)-(17): damping injection.
+  const double b = params_.joint_damping_n_m_s_per_rad;
+  const double spring_power_w = tau_spring.dot(dq);
+  const double damping_power_w = b * dq.squaredNorm();
+  const double p_motion_w = spring_power_w - damping_power_w;
+  const double beta = DampingScaling(spring_power_w, damping_power_w, params_.motion_power_limit_w);
+
+  Command command;
+  command.tau_nm = tau_spring - (beta * b) * dq;  // eq. (18)
+  CheckFiniteTorque(kName, command.tau_nm, state.time_s);
+  previous_energy_scaling_ = lambda;
+
+  command.telemetry.reserve(13);
+  command.telemetry.push_back(potential_j);
+  command.telemetry.push_back(kinetic_j);
+  command.telemetry.push_back(kinetic_j + potential_j);
+  command.telemetry.push_back(tank.energy_j);
+  command.telemetry.push_back(p_task_w);
+  command.telemetry.push_back(tank.flow_w);
+  command.telemetry.push_back(lambda);
+  command.telemetry.push_back(beta);
+  command.telemetry.push_back(gamma);
+  command.telemetry.push_back(p_motion_w);
+  command.telemetry.push_back(command.tau_nm.dot(dq));
+  command.telemetry.push_back(tank.draw_switch);
+  command.telemetry.push_back(tank.fill_switch);
+  return command;
+}
+
+}  // namespace faultbench
