@@ -8,6 +8,8 @@ add_library(faultbench_controllers
   src/energy_tank.cpp
   src/controller_fault.cpp
   src/controller_params.cpp
+  src/cartesian_impedance.cpp
+  src/hybrid_force_impedance.cpp
   src/energy_aware_impedance.cpp
 )
 add_library(faultbench::controllers ALIAS faultbench_controllers)

@@ -1,0 +1,57 @@
+#include "faultbench/cartesian_impedance.h"
+
+#include "controller_params.h"
+#include "faultbench/controller_fault.h"
+
+namespace faultbench {
+
+ParamSchema CartesianImpedanceParams::Schema() {
+  std::vector<ParamSpec> specs = detail::StiffnessSpecs(900.0, 40.0);
+  specs.push_back(detail::DampingSpec(0.0));
+  return ParamSchema(std::move(specs));
+}
+
+CartesianImpedanceParams CartesianImpedanceParams::FromJson(const nlohmann::json& params,
+                                                            const std::string& source) {
+  const ParamValues v = Schema().Parse(params, source);
+  detail::CheckStiffness(v, source);
+  CartesianImpedanceParams p;
+  p.stiffness_translational_n_per_m = v.Get("stiffness_translational_n_per_m");
+  p.stiffness_rotational_n_m_per_rad = v.Get("stiffness_rotational_n_m_per_rad");
+  p.stiffness_coupling_n_per_rad = v.Get("stiffness_coupling_n_per_rad");
+  p.joint_damping_n_m_s_per_rad = v.Get("joint_damping_n_m_s_per_rad");
+  return p;
+}
+
+namespace {
+SpatialSpring MakeSpring(const CartesianImpedanceParams& p) {
+  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  return SpatialSpring(p.stiffness_translational_n_per_m * I,
+                       p.stiffness_rotational_n_m_per_rad * I,
+                       p.stiffness_coupling_n_per_rad * I);
+}
+}  // namespace
+
+CartesianImpedance::CartesianImpedance(const CartesianImpedanceParams& params)
+    : params_(params), spring_(MakeSpring(params)) {}
+
+std::vector<std::string> CartesianImpedance::TelemetryNames() const {
+  return {"u_spring_j", "t_kinetic_j", "e_total_j"};
+}
+
+void CartesianImpedance::Reset(const RobotState& /*state*/, const RobotModel& /*model*/) {}
+
+Command CartesianImpedance::Update(const RobotState& state, const RobotModel& model,
+                                   const Reference& reference, double dt_s) {
+  CheckFiniteInputs(kName, state, model, reference, dt_s);
+  const SpringEvaluation spring = spring_.Evaluate(state.O_T_EE, reference.O_T_d);
+  Command command;
+  command.tau_nm = model.O_J_EE.transpose() * spring.O_w_K -
+                   params_.joint_damping_n_m_s_per_rad * state.dq;
+  CheckFiniteTorque(kName, command.tau_nm, state.time_s);
+  const double kinetic_j = detail::KineticEnergy(model.mass, state.dq);
+  command.telemetry = {spring.potential_j, kinetic_j, kinetic_j + spring.potential_j};
+  return command;
+}
+
+}  // namespace faultbench
