@@ -11,6 +11,8 @@ add_library(faultbench_controllers
   src/cartesian_impedance.cpp
   src/hybrid_force_impedance.cpp
   src/energy_aware_impedance.cpp
+  src/controller_registry.cpp
+  src/plugin_loader.cpp
 )
 add_library(faultbench::controllers ALIAS faultbench_controllers)
 target_compile_features(faultbench_controllers PUBLIC cxx_std_20)
@@ -19,8 +21,11 @@ target_include_directories(faultbench_controllers PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(faultbench_controllers
   PUBLIC faultbench::core
-  PRIVATE faultbench_warnings)
+  PRIVATE faultbench_warnings ${CMAKE_DL_LIBS})
 
 if(FAULTBENCH_BUILD_TESTS)
+  # The example plugin exposes energy_aware_impedance through the C ABI; the
+  # plugin test checks that its torques are bit-identical to the linked one.
+  add_subdirectory(examples/energy_aware_plugin)
   add_subdirectory(test)
 endif()

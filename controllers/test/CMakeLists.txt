@@ -11,3 +11,36 @@ faultbench_add_test(cartesian_impedance_test SOURCES cartesian_impedance_test.cp
                     LIBS ${FB_CTL_TEST_LIBS})
 faultbench_add_test(hybrid_force_impedance_test SOURCES hybrid_force_impedance_test.cpp
                     LIBS ${FB_CTL_TEST_LIBS})
+faultbench_add_test(controller_registry_test SOURCES controller_registry_test.cpp
+                    LIBS ${FB_CTL_TEST_LIBS})
+
+# Broken plugins for the loader's error paths: one C99 source, four builds.
+set(FB_TEST_PLUGINS missing_symbol 1 wrong_abi 2 create_fails 3 nan_torque 4)
+set(FB_TEST_PLUGIN_DEFINITIONS "")
+set(FB_TEST_PLUGIN_TARGETS "")
+while(FB_TEST_PLUGINS)
+  list(POP_FRONT FB_TEST_PLUGINS plugin mode)
+  add_library(fb_test_plugin_${plugin} MODULE plugins/test_plugin.c)
+  target_compile_definitions(fb_test_plugin_${plugin} PRIVATE FB_TEST_PLUGIN_MODE=${mode})
+  target_include_directories(fb_test_plugin_${plugin} PRIVATE ${PROJECT_SOURCE_DIR}/controllers/include)
+  target_compile_options(fb_test_plugin_${plugin} PRIVATE -Wall -Wextra -Wpedantic
+                         $<$<BOOL:${FAULTBENCH_WERROR}>:-Werror>)
+  target_link_libraries(fb_test_plugin_${plugin} PRIVATE m)
+  set_target_properties(fb_test_plugin_${plugin} PROPERTIES
+    C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF C_VISIBILITY_PRESET hidden)
+  list(APPEND FB_TEST_PLUGIN_TARGETS fb_test_plugin_${plugin})
+  string(TOUPPER ${plugin} upper)
+  list(APPEND FB_TEST_PLUGIN_DEFINITIONS
+       FB_TEST_PLUGIN_${upper}="$<TARGET_FILE:fb_test_plugin_${plugin}>")
+endwhile()
+
+faultbench_add_test(plugin_loader_test SOURCES plugin_loader_test.cpp LIBS ${FB_CTL_TEST_LIBS})
+target_compile_definitions(plugin_loader_test PRIVATE
+  ${FB_TEST_PLUGIN_DEFINITIONS}
+  FB_ENERGY_AWARE_PLUGIN="$<TARGET_FILE:faultbench_energy_aware_plugin>")
+add_dependencies(plugin_loader_test faultbench_energy_aware_plugin ${FB_TEST_PLUGIN_TARGETS})
+
+faultbench_add_test(controller_allocation_test SOURCES controller_allocation_test.cpp
+                    LIBS ${FB_CTL_TEST_LIBS})
+# The test replaces operator new/delete with malloc/free on purpose.
+target_compile_options(controller_allocation_test PRIVATE -Wno-mismatched-new-delete)

@@ -1,0 +1,18 @@
+// energy_aware_impedance as a C ABI plugin (see controller_abi.h).
+#include <memory>
+#include <string>
+
+#include "faultbench/energy_aware_impedance.h"
+#include "faultbench/plugin_export.h"
+
+namespace {
+
+std::unique_ptr<faultbench::Controller> Create(const nlohmann::json& params,
+                                               const std::string& source_label) {
+  return std::make_unique<faultbench::EnergyAwareImpedance>(
+      faultbench::EnergyAwareImpedanceParams::FromJson(params, source_label));
+}
+
+}  // namespace
+
+FAULTBENCH_DEFINE_CONTROLLER_PLUGIN(Create)

@@ -1,0 +1,123 @@
+/* Versioned C ABI for faultbench controller plugins (C99, extern "C"-safe).
+ *
+ * A plugin is a shared library (.so) that exports the functions below with C
+ * linkage. The bench loads it with dlopen, checks fb_controller_abi_version()
+ * against FB_CONTROLLER_ABI_VERSION, and drives it like a built-in controller.
+ * Only plain C types cross this boundary: fixed-size structs of doubles and
+ * 32-bit integers, each carrying the ABI version it was written for.
+ *
+ * Matrices are column-major (Eigen's default): element (row r, col c) of an
+ * R×C matrix is at index r + R*c. Poses are 4×4 homogeneous transforms.
+ * Units and frames are those of faultbench/robot_state.h, robot_model.h and
+ * reference.h.
+ *
+ * Error reporting: functions that can fail return NULL or a nonzero int and
+ * write a NUL-terminated message of at most error_size bytes (including the
+ * NUL) into error (if error != NULL && error_size > 0). No function may let a
+ * C++ exception escape.
+ */
+#ifndef FAULTBENCH_CONTROLLER_ABI_H_
+#define FAULTBENCH_CONTROLLER_ABI_H_
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Bumped on every incompatible change of the structs or functions below. */
+#define FB_CONTROLLER_ABI_VERSION 1u
+
+#define FB_NUM_JOINTS 7
+
+/* Sensed state at one tick (faultbench::RobotState). */
+typedef struct fb_robot_state {
+  uint32_t abi_version;      /* FB_CONTROLLER_ABI_VERSION */
+  uint32_t reserved;         /* 0 */
+  double time_s;             /* s */
+  double q[7];               /* rad */
+  double dq[7];              /* rad/s */
+  double tau_j[7];           /* N·m, measured link-side torque */
+  double O_T_EE[16];         /* TCP pose in base frame, column-major 4×4 */
+  double O_F_ext[6];         /* wrench ON the robot at the TCP, base frame [N; N·m] */
+} fb_robot_state;
+
+/* Model at the current tick (faultbench::RobotModel). */
+typedef struct fb_robot_model {
+  uint32_t abi_version;
+  uint32_t reserved;
+  double O_T_EE[16];         /* column-major 4×4 */
+  double O_J_EE[42];         /* geometric Jacobian, 6×7 column-major, rows [v; ω] */
+  double mass[49];           /* 7×7 column-major, kg·m² */
+  double coriolis[7];        /* N·m */
+  double gravity[7];         /* N·m */
+} fb_robot_model;
+
+/* Task reference at the current tick (faultbench::Reference). */
+typedef struct fb_reference {
+  uint32_t abi_version;
+  uint32_t reserved;
+  double O_T_d[16];          /* desired TCP pose, column-major 4×4 */
+  double O_F_d[6];           /* desired wrench the robot applies, base frame */
+  int32_t force_control;     /* 0 or 1 */
+  int32_t drill_on;          /* 0 or 1 */
+  int32_t phase;             /* faultbench::TaskPhase as int */
+  int32_t reserved2;         /* 0 */
+} fb_reference;
+
+/* Opaque controller instance owned by the plugin. */
+typedef struct fb_controller fb_controller;
+
+/* Exported symbol names (the loader looks these up). */
+#define FB_SYMBOL_ABI_VERSION "fb_controller_abi_version"
+#define FB_SYMBOL_CREATE "fb_controller_create"
+#define FB_SYMBOL_DESTROY "fb_controller_destroy"
+#define FB_SYMBOL_TELEMETRY_COUNT "fb_controller_telemetry_count"
+#define FB_SYMBOL_TELEMETRY_NAME "fb_controller_telemetry_name"
+#define FB_SYMBOL_RESET "fb_controller_reset"
+#define FB_SYMBOL_UPDATE "fb_controller_update"
+
+/* Returns FB_CONTROLLER_ABI_VERSION as compiled into the plugin. */
+typedef uint32_t (*fb_controller_abi_version_fn)(void);
+
+/* Creates an instance from a JSON object of parameters (UTF-8, NUL-terminated;
+ * "null" or "{}" = defaults). source_label names where the parameters came
+ * from (a case file path, "--param"); messages should start with it.
+ * Returns NULL on failure with a message. */
+typedef fb_controller* (*fb_controller_create_fn)(const char* params_json,
+                                                  const char* source_label, char* error,
+                                                  size_t error_size);
+
+/* Destroys an instance (NULL is allowed). */
+typedef void (*fb_controller_destroy_fn)(fb_controller* controller);
+
+/* Number of telemetry scalars; fixed for the instance's life. */
+typedef size_t (*fb_controller_telemetry_count_fn)(const fb_controller* controller);
+
+/* Name of telemetry scalar `index` (< count), with units (e.g. "e_tank_j").
+ * The string is owned by the instance and valid until it is destroyed. */
+typedef const char* (*fb_controller_telemetry_name_fn)(const fb_controller* controller,
+                                                       size_t index);
+
+/* Resets all internal state. Returns 0 on success. */
+typedef int (*fb_controller_reset_fn)(fb_controller* controller, const fb_robot_state* state,
+                                      const fb_robot_model* model, char* error,
+                                      size_t error_size);
+
+/* One control step of dt_s seconds: writes 7 joint torques (N·m, on top of
+ * gravity compensation) to tau_nm and telemetry_count values to telemetry
+ * (telemetry_count must equal fb_controller_telemetry_count). Returns 0 on
+ * success. */
+typedef int (*fb_controller_update_fn)(fb_controller* controller, const fb_robot_state* state,
+                                       const fb_robot_model* model,
+                                       const fb_reference* reference, double dt_s,
+                                       double* tau_nm, double* telemetry,
+                                       size_t telemetry_count, char* error,
+                                       size_t error_size);
+
+#ifdef __cplusplus
+}  /* extern "C" */
+#endif
+
+#endif  /* FAULTBENCH_CONTROLLER_ABI_H_ */

@@ -1,0 +1,164 @@
+#include "faultbench/plugin_loader.h"
+
+#include <dlfcn.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include "faultbench/abi_convert.h"
+#include "faultbench/controller_abi.h"
+#include "faultbench/controller_fault.h"
+#include "faultbench/error.h"
+
+namespace faultbench {
+namespace {
+
+constexpr size_t kErrorSize = 1024;
+
+// The dlopen handle; dlclose'd after the instance is destroyed.
+struct Library {
+  void* handle = nullptr;
+  ~Library() {
+    if (handle != nullptr) dlclose(handle);
+  }
+};
+
+struct Api {
+  fb_controller_abi_version_fn abi_version = nullptr;
+  fb_controller_create_fn create = nullptr;
+  fb_controller_destroy_fn destroy = nullptr;
+  fb_controller_telemetry_count_fn telemetry_count = nullptr;
+  fb_controller_telemetry_name_fn telemetry_name = nullptr;
+  fb_controller_reset_fn reset = nullptr;
+  fb_controller_update_fn update = nullptr;
+};
+
+template <typename Fn>
+Fn Lookup(void* handle, const std::string& path, const char* symbol) {
+  dlerror();
+  void* address = dlsym(handle, symbol);
+  if (address == nullptr) {
+    throw InputError(path + ": controller plugin lacks the symbol '" + symbol + "'");
+  }
+  return reinterpret_cast<Fn>(address);
+}
+
+class PluginController final : public Controller {
+ public:
+  PluginController(std::string path, std::unique_ptr<Library> library, Api api,
+                   fb_controller* instance, std::vector<std::string> telemetry_names)
+      : path_(std::move(path)),
+        library_(std::move(library)),
+        api_(api),
+        instance_(instance),
+        telemetry_names_(std::move(telemetry_names)) {}
+
+  ~PluginController() override { api_.destroy(instance_); }
+  PluginController(const PluginController&) = delete;
+  PluginController& operator=(const PluginController&) = delete;
+
+  std::string Name() const override { return path_; }
+  std::vector<std::string> TelemetryNames() const override { return telemetry_names_; }
+
+  void Reset(const RobotState& state, const RobotModel& model) override {
+    const fb_robot_state s = abi::ToAbi(state);
+    const fb_robot_model m = abi::ToAbi(model);
+    char error[kErrorSize] = {0};
+    if (api_.reset(instance_, &s, &m, error, kErrorSize) != 0) {
+      throw ControllerFault(path_ + ": reset failed: " + error);
+    }
+  }
+
+  Command Update(const RobotState& state, const RobotModel& model, const Reference& reference,
+                 double dt_s) override {
+    CheckFiniteInputs(path_, state, model, reference, dt_s);
+    const fb_robot_state s = abi::ToAbi(state);
+    const fb_robot_model m = abi::ToAbi(model);
+    const fb_reference r = abi::ToAbi(reference);
+    Command command;
+    command.telemetry.resize(telemetry_names_.size());
+    double tau[FB_NUM_JOINTS] = {0};
+    char error[kErrorSize] = {0};
+    if (api_.update(instance_, &s, &m, &r, dt_s, tau, command.telemetry.data(),
+                    command.telemetry.size(), error, kErrorSize) != 0) {
+      std::ostringstream out;
+      out << path_ << ": update failed at t = " << state.time_s << " s: " << error;
+      throw ControllerFault(out.str());
+    }
+    abi::Read(tau, command.tau_nm);
+    CheckFiniteTorque(path_, command.tau_nm, state.time_s);
+    for (size_t i = 0; i < command.telemetry.size(); ++i) {
+      if (!std::isfinite(command.telemetry[i])) {
+        std::ostringstream out;
+        out << path_ << ": non-finite telemetry " << telemetry_names_[i] << " = "
+            << command.telemetry[i] << " at t = " << state.time_s << " s";
+        throw ControllerFault(out.str());
+      }
+    }
+    return command;
+  }
+
+ private:
+  std::string path_;
+  std::unique_ptr<Library> library_;
+  Api api_;
+  fb_controller* instance_;
+  std::vector<std::string> telemetry_names_;
+};
+
+}  // namespace
+
+std::unique_ptr<Controller> LoadPluginController(const std::string& path,
+                                                 const nlohmann::json& params,
+                                                 const std::string& source_label) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw InputError(path + ": controller plugin not found (no such file)");
+  }
+  // A bare file name would make dlopen search the library path.
+  const std::string open_path = path.find('/') == std::string::npos ? "./" + path : path;
+  auto library = std::make_unique<Library>();
+  library->handle = dlopen(open_path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (library->handle == nullptr) {
+    const char* why = dlerror();
+    throw InputError(path + ": cannot load controller plugin: " + (why ? why : "unknown"));
+  }
+  void* h = library->handle;
+  Api api;
+  api.abi_version = Lookup<fb_controller_abi_version_fn>(h, path, FB_SYMBOL_ABI_VERSION);
+  const uint32_t version = api.abi_version();
+  if (version != FB_CONTROLLER_ABI_VERSION) {
+    throw InputError(path + ": controller plugin has ABI version " + std::to_string(version) +
+                     ", but this faultbench implements ABI version " +
+                     std::to_string(FB_CONTROLLER_ABI_VERSION));
+  }
+  api.create = Lookup<fb_controller_create_fn>(h, path, FB_SYMBOL_CREATE);
+  api.destroy = Lookup<fb_controller_destroy_fn>(h, path, FB_SYMBOL_DESTROY);
+  api.telemetry_count = Lookup<fb_controller_telemetry_count_fn>(h, path, FB_SYMBOL_TELEMETRY_COUNT);
+  api.telemetry_name = Lookup<fb_controller_telemetry_name_fn>(h, path, FB_SYMBOL_TELEMETRY_NAME);
+  api.reset = Lookup<fb_controller_reset_fn>(h, path, FB_SYMBOL_RESET);
+  api.update = Lookup<fb_controller_update_fn>(h, path, FB_SYMBOL_UPDATE);
+
+  const std::string params_json = params.dump();
+  char error[kErrorSize] = {0};
+  fb_controller* instance = api.create(params_json.c_str(), source_label.c_str(), error, kErrorSize);
+  if (instance == nullptr) {
+    throw InputError(path + ": controller plugin failed to create an instance: " + error);
+  }
+  std::vector<std::string> names;
+  const size_t count = api.telemetry_count(instance);
+  for (size_t i = 0; i < count; ++i) {
+    const char* name = api.telemetry_name(instance, i);
+    if (name == nullptr) {
+      api.destroy(instance);
+      throw InputError(path + ": controller plugin returned no name for telemetry " +
+                       std::to_string(i) + " of " + std::to_string(count));
+    }
+    names.emplace_back(name);
+  }
+  return std::make_unique<PluginController>(path, std::move(library), api, instance,
+                                            std::move(names));
+}
+
+}  // namespace faultbench
