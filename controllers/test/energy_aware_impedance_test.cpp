@@ -186,11 +186,14 @@ double ClosedFormPotential(const Eigen::Isometry3d& ee, const Eigen::Isometry3d&
 }
 
 TEST(EnergyAwareImpedance, LargeDisplacementRespectsEnergyAndPowerBounds) {
-  // Released from 0.37 m and 0.3 rad away (U ≈ 62 J at full stiffness), then
+  // Released from 0.37 m and 0.3 rad away (U ≈ 65 J at full stiffness), then
   // pushed by a "human" and released again. Every tick: E_total = T + λU,
   // with T = ½ q̇ᵀ M q̇ and U from the closed form above, is <= Ē = 0.7 J
   // (the bound holds on the sampled state of each tick; between ticks the
-  // physics can move by one tick), and τᵀq̇ <= P̄ = 0.5 W.
+  // physics can move by one tick) unless the push alone makes T > Ē, in
+  // which case λ = 0; and τᵀq̇ <= P̄ = 0.5 W. Passivity: the
+  // work the controller has done on the arm, Σ τᵀq̇ dt, never exceeds what
+  // the tank has given, E_tank(0) − E_tank(t).
   std::mt19937_64 rng(test::TestSeed());
   test::LinearArm arm;
   arm.mass = test::RandomMass(rng);
@@ -206,6 +209,9 @@ TEST(EnergyAwareImpedance, LargeDisplacementRespectsEnergyAndPowerBounds) {
   double min_lambda = 1.0;
   double max_beta = 1.0;
   const double start_distance = ClosedFormPotential(arm.Pose(), reference.O_T_d);
+  double work_j = 0.0;
+  double max_work_j = 0.0;
+  double u_before_push = 0.0;
   for (int tick = 0; tick < 8000; ++tick) {
     const RobotState state = arm.State();
     const RobotModel model = arm.Model();
@@ -213,12 +219,22 @@ TEST(EnergyAwareImpedance, LargeDisplacementRespectsEnergyAndPowerBounds) {
     const double T = 0.5 * state.dq.dot(arm.mass * state.dq);
     const double U = ClosedFormPotential(state.O_T_EE, reference.O_T_d);
     const double lambda = cmd.telemetry[kLambda];
-    ASSERT_LE(T, 0.7) << "tick " << tick;
-    ASSERT_LE(T + lambda * U, 0.7 + 1e-9) << "tick " << tick;
+    if (tick < 4000) {
+      ASSERT_LE(T, 0.7) << "tick " << tick;  // no external input yet
+    }
+    if (T <= 0.7) {
+      ASSERT_LE(T + lambda * U, 0.7 + 1e-9) << "tick " << tick;
+    } else {
+      ASSERT_EQ(lambda, 0.0) << "tick " << tick;  // the push alone exceeds Ē: spring off
+    }
+    if (tick == 3999) u_before_push = U;
     ASSERT_NEAR(cmd.telemetry[kETotal], T + lambda * U, 1e-9) << "tick " << tick;
     ASSERT_LE(cmd.tau_nm.dot(state.dq), 0.5 + 1e-9) << "tick " << tick;
     ASSERT_GE(cmd.telemetry[kETank], 0.5);
     ASSERT_LE(cmd.telemetry[kETank], 5.0);
+    work_j += cmd.tau_nm.dot(state.dq) * dt;
+    max_work_j = std::max(max_work_j, work_j);
+    ASSERT_LE(work_j, 3.0 - cmd.telemetry[kETank] + 1e-9) << "tick " << tick;
     min_lambda = std::min(min_lambda, lambda);
     max_beta = std::max(max_beta, cmd.telemetry[kBeta]);
     Vector6 push = Vector6::Zero();
@@ -226,8 +242,9 @@ TEST(EnergyAwareImpedance, LargeDisplacementRespectsEnergyAndPowerBounds) {
     arm.Step(cmd.tau_nm, push, dt);
   }
   EXPECT_LT(min_lambda, 0.05);  // the scaling was exercised
-  // It moved towards the equilibrium.
-  EXPECT_LT(ClosedFormPotential(arm.Pose(), reference.O_T_d), 0.9 * start_distance);
+  EXPECT_GT(max_work_j, 0.001);  // and the controller did work (≈ 0.01-0.02 J)
+  // It moved most of the way to the equilibrium before the push.
+  EXPECT_LT(u_before_push, 0.25 * start_distance);
 }
 
 TEST(EnergyAwareImpedance, RandomInputsKeepEveryInvariant) {
@@ -237,6 +254,7 @@ TEST(EnergyAwareImpedance, RandomInputsKeepEveryInvariant) {
   EnergyAwareImpedance c;
   Fixture f;
   const std::uint64_t count = test::TestCount(5000);
+  double work_j = 0.0;
   for (std::uint64_t i = 0; i < count; ++i) {
     f.model.mass = test::RandomMass(rng);
     f.model.O_J_EE = test::RandomJacobian(rng);
@@ -255,6 +273,9 @@ TEST(EnergyAwareImpedance, RandomInputsKeepEveryInvariant) {
     ASSERT_LE(cmd.telemetry[kETank], 5.0);
     ASSERT_LE(cmd.tau_nm.dot(f.state.dq), 0.5 + 1e-9);
     ASSERT_LE(cmd.telemetry[kETotal], std::max(0.7, T) + 1e-9);
+    // Sampled passivity: Σ τᵀq̇ dt <= E_tank(0) − E_tank.
+    work_j += cmd.tau_nm.dot(f.state.dq) * 0.001;
+    ASSERT_LE(work_j, 3.0 - cmd.telemetry[kETank] + 1e-9) << "step " << i;
   }
 }
 

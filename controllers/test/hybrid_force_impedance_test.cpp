@@ -119,6 +119,7 @@ TEST(HybridForceImpedance, TankStaysInBoundsUnderRandomInputs) {
   HybridForceImpedance c;
   Fixture f;
   const std::uint64_t count = test::TestCount(5000);
+  double force_loop_work_j = 0.0;
   for (std::uint64_t i = 0; i < count; ++i) {
     f.model.O_J_EE = test::RandomJacobian(rng);
     f.state.O_T_EE = test::RandomPose(rng, 3.0, 1.0);
@@ -132,6 +133,9 @@ TEST(HybridForceImpedance, TankStaysInBoundsUnderRandomInputs) {
     ASSERT_LE(std::abs(cmd.telemetry[kFi]), 10.0);
     // Power the force loop injects never exceeds |P̲_tank|.
     ASSERT_GE(cmd.telemetry[kGamma] * cmd.telemetry[kPTask], -0.175 - 1e-12);
+    // Passivity of the tank-powered port: Σ γ w_F·ẋ dt <= E_tank(0) − E_tank.
+    force_loop_work_j += -cmd.telemetry[kGamma] * cmd.telemetry[kPTask] * 0.001;
+    ASSERT_LE(force_loop_work_j, 3.0 - cmd.telemetry[kETank] + 1e-9) << "step " << i;
   }
 }
 
