@@ -51,6 +51,7 @@ Command CartesianImpedance::Update(const RobotState& state, const RobotModel& mo
   CheckFiniteTorque(kName, command.tau_nm, state.time_s);
   const double kinetic_j = detail::KineticEnergy(model.mass, state.dq);
   command.telemetry = {spring.potential_j, kinetic_j, kinetic_j + spring.potential_j};
+  CheckFiniteTelemetry(*this, command.telemetry, state.time_s);
   return command;
 }
 

@@ -51,6 +51,27 @@ void CheckFiniteInputs(std::string_view controller, const RobotState& state,
   CheckBlock(controller, "reference.O_F_d", reference.O_F_d, t);
 }
 
+void CheckFiniteValue(std::string_view controller, const char* name, double value,
+                      double time_s) {
+  if (std::isfinite(value)) return;
+  std::ostringstream out;
+  out << controller << ": non-finite " << name << " = " << value << " at t = " << time_s << " s";
+  throw ControllerFault(out.str());
+}
+
+void CheckFiniteTelemetry(const Controller& controller, const std::vector<double>& telemetry,
+                          double time_s) {
+  for (std::size_t i = 0; i < telemetry.size(); ++i) {
+    if (std::isfinite(telemetry[i])) continue;
+    const std::vector<std::string> names = controller.TelemetryNames();
+    std::ostringstream out;
+    out << controller.Name() << ": non-finite telemetry "
+        << (i < names.size() ? names[i] : std::to_string(i)) << " = " << telemetry[i]
+        << " at t = " << time_s << " s";
+    throw ControllerFault(out.str());
+  }
+}
+
 void CheckFiniteTorque(std::string_view controller, const Vector7& tau_nm, double time_s) {
   for (int i = 0; i < kNumJoints; ++i) {
     if (!std::isfinite(tau_nm(i))) {

@@ -105,6 +105,7 @@ Command EnergyAwareImpedance::Update(const RobotState& state, const RobotModel& 
   const double potential_j = lambda * spring.potential_j;
   const double p_task_w = -lambda * spring_power_unscaled_w;  // eq. (8): −w_K·ẋ
 
+  CheckFiniteValue(kName, "p_task_w", p_task_w, state.time_s);
   // Eq. (10)-(13): tank step; γ (with k) scales the spring torque, eq. (15).
   const TankStep tank = tank_.Step(p_task_w, dt_s);
   const double gamma = tank.power_scaling;
@@ -136,6 +137,7 @@ Command EnergyAwareImpedance::Update(const RobotState& state, const RobotModel& 
   command.telemetry.push_back(command.tau_nm.dot(dq));
   command.telemetry.push_back(tank.draw_switch);
   command.telemetry.push_back(tank.fill_switch);
+  CheckFiniteTelemetry(*this, command.telemetry, state.time_s);
   return command;
 }
 

@@ -102,7 +102,9 @@ Command HybridForceImpedance::Update(const RobotState& state, const RobotModel& 
 
   // Tank, eq. (10)-(13): P_task = −w_F·ẋ; γ scales the force-loop torque.
   const Vector6 dx = model.O_J_EE * dq;
-  const TankStep tank = tank_.Step(-w_F.dot(dx), dt_s);
+  const double p_task_w = -w_F.dot(dx);
+  CheckFiniteValue(kName, "p_task_w", p_task_w, state.time_s);
+  const TankStep tank = tank_.Step(p_task_w, dt_s);
   previous_power_scaling_ = tank.power_scaling;
 
   Command command;
@@ -126,6 +128,7 @@ Command HybridForceImpedance::Update(const RobotState& state, const RobotModel& 
   command.telemetry.push_back(f_error_n);
   command.telemetry.push_back(force_integral_n_);
   command.telemetry.push_back(f_command_n);
+  CheckFiniteTelemetry(*this, command.telemetry, state.time_s);
   return command;
 }
 

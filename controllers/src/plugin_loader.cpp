@@ -2,7 +2,6 @@
 
 #include <dlfcn.h>
 
-#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -88,14 +87,7 @@ class PluginController final : public Controller {
     }
     abi::Read(tau, command.tau_nm);
     CheckFiniteTorque(path_, command.tau_nm, state.time_s);
-    for (size_t i = 0; i < command.telemetry.size(); ++i) {
-      if (!std::isfinite(command.telemetry[i])) {
-        std::ostringstream out;
-        out << path_ << ": non-finite telemetry " << telemetry_names_[i] << " = "
-            << command.telemetry[i] << " at t = " << state.time_s << " s";
-        throw ControllerFault(out.str());
-      }
-    }
+    CheckFiniteTelemetry(*this, command.telemetry, state.time_s);
     return command;
   }
 

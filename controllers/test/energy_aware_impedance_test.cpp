@@ -293,6 +293,16 @@ TEST(EnergyAwareImpedance, NonFiniteInputThrowsControllerFault) {
   }
   f.state.dq(2) = 0.0;
   EXPECT_THROW(c.Update(f.state, f.model, f.reference, 0.0), ControllerFault);
+  // Finite but overflowing inputs: a ControllerFault too, not an internal error.
+  f.SetOffset({0.01, 0.0, 0.0});
+  f.state.dq(0) = 1e300;
+  try {
+    c.Update(f.state, f.model, f.reference, 0.001);
+    FAIL() << "no throw";
+  } catch (const ControllerFault& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("energy_aware_impedance: non-finite ", 0), 0u)
+        << e.what();
+  }
 }
 
 TEST(EnergyAwareImpedance, DeterministicAcrossFreshInstances) {

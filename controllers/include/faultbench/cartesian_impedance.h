@@ -39,7 +39,8 @@ class CartesianImpedance final : public Controller {
   /// u_spring_j, t_kinetic_j, e_total_j.
   std::vector<std::string> TelemetryNames() const override;
   void Reset(const RobotState& state, const RobotModel& model) override;
-  /// Throws ControllerFault for a non-finite input or dt_s <= 0.
+  /// Throws ControllerFault for a non-finite input, dt_s <= 0, or a non-finite
+  /// torque or telemetry value (e.g. from overflow).
   Command Update(const RobotState& state, const RobotModel& model,
                  const Reference& reference, double dt_s) override;
 

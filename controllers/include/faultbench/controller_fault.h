@@ -5,7 +5,9 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "faultbench/controller.h"
 #include "faultbench/reference.h"
 #include "faultbench/robot_model.h"
 #include "faultbench/robot_state.h"
@@ -27,6 +29,18 @@ class ControllerFault : public std::runtime_error {
 void CheckFiniteInputs(std::string_view controller, const RobotState& state,
                        const RobotModel& model, const Reference& reference,
                        double dt_s);
+
+/// Throws ControllerFault if an intermediate value (finite inputs can still
+/// overflow) is not finite: "<controller>: non-finite <name> = <value> at t =
+/// <time_s> s".
+void CheckFiniteValue(std::string_view controller, const char* name, double value,
+                      double time_s);
+
+/// Throws ControllerFault if a telemetry value is not finite, naming it by
+/// controller.TelemetryNames() (called only when throwing):
+/// "<Name()>: non-finite telemetry <name> = <value> at t = <time_s> s".
+void CheckFiniteTelemetry(const Controller& controller, const std::vector<double>& telemetry,
+                          double time_s);
 
 /// Throws ControllerFault if a torque is not finite: "<controller>: non-finite
 /// torque tau_nm[<joint>] = <value> at t = <time_s> s".

@@ -81,7 +81,8 @@ class HybridForceImpedance final : public Controller {
   /// Resets the tank, the integrator and the force filter (to the force
   /// measured in `state`).
   void Reset(const RobotState& state, const RobotModel& model) override;
-  /// Throws ControllerFault for a non-finite input or dt_s <= 0.
+  /// Throws ControllerFault for a non-finite input, dt_s <= 0, or a non-finite
+  /// torque or telemetry value (e.g. from overflow).
   Command Update(const RobotState& state, const RobotModel& model,
                  const Reference& reference, double dt_s) override;
 
