@@ -27,7 +27,8 @@
 //    the estimator's impact spikes (small-gain argument), whatever the
 //    contact stiffness or the filter's phase lag.
 //  * k_i = 5 1/s: the error decays at k_i/(1+k_p) ≈ 4 1/s (τ ≈ 0.24 s),
-//    slow against the ~35 Hz contact mode, fast against the seconds-long
+//    slow against the ~35 Hz contact mode (1e5 N/m against an apparent mass
+//    of ~2 kg at the TCP), fast against the seconds-long
 //    engage phase of the paper.
 //  * integral limit 10 N: it only corrects model error; after a contact loss
 //    the loop can push at most f_d + k_p f_d + 10 N ≈ 28 N (the paper saw
