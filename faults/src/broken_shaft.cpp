@@ -1,0 +1,35 @@
+#include "faultbench/broken_shaft.h"
+
+#include "faultbench/error.h"
+#include "faultbench/unscrewing_cell.h"
+
+namespace faultbench {
+
+void BrokenShaft::Fire(FaultContext& ctx) {
+  const double length_m = ctx.cell.params().planned_length_m - params_.length_deficit_mm * 1e-3;
+  FB_CHECK(length_m > 0.0, "broken_shaft: deficit " << params_.length_deficit_mm
+                                                    << " mm is not shorter than the planned length");
+  ctx.cell.SetActualLength(length_m);
+}
+
+FaultType BrokenShaftType() {
+  const BrokenShaftParams d;
+  const double planned_mm = CellParams{}.planned_length_m * 1e3;
+  FaultType t;
+  t.type = "broken_shaft";
+  t.summary = "the screw is shorter than planned (shaft broken off); it comes free early";
+  t.params = {
+      {"length_deficit_mm", ParamSpec::Kind::kNumber, "mm", d.length_deficit_mm,
+       Interval::ClosedOpen(0.0, planned_mm), "how much shorter than planned the screw is"},
+  };
+  t.factory = [specs = t.params](const Trigger& trigger, const nlohmann::json& params,
+                                 const std::string& where) -> std::unique_ptr<FaultInjector> {
+    const ParamValues v = ValidateParams(params, specs, where);
+    BrokenShaftParams p;
+    p.length_deficit_mm = v.Number("length_deficit_mm");
+    return std::make_unique<BrokenShaft>(trigger, p);
+  };
+  return t;
+}
+
+}  // namespace faultbench

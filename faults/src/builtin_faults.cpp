@@ -1,0 +1,37 @@
+#include "faultbench/builtin_faults.h"
+
+#include "faultbench/bit_slip.h"
+#include "faultbench/broken_shaft.h"
+#include "faultbench/human_push.h"
+#include "faultbench/stripped_head.h"
+
+namespace faultbench {
+
+const std::vector<FaultType>& BuiltinFaultTypes() {
+  // A new injector: its file pair, its header above and one line here.
+  static const std::vector<FaultType> types = {
+      BrokenShaftType(),
+      StrippedHeadType(),
+      BitSlipType(),
+      HumanPushType(),
+  };
+  return types;
+}
+
+const FaultType* FindBuiltinFaultType(const std::string& type) {
+  for (const FaultType& t : BuiltinFaultTypes()) {
+    if (t.type == type) return &t;
+  }
+  return nullptr;
+}
+
+const FaultRegistry& BuiltinFaults() {
+  static const FaultRegistry registry = [] {
+    FaultRegistry r;
+    for (const FaultType& t : BuiltinFaultTypes()) r.Register(t.type, t.summary, t.factory);
+    return r;
+  }();
+  return registry;
+}
+
+}  // namespace faultbench

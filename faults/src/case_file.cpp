@@ -1,0 +1,236 @@
+#include "faultbench/case_file.h"
+
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "faultbench/error.h"
+#include "faultbench/json_fields.h"
+
+namespace faultbench {
+namespace {
+
+using nlohmann::json;
+
+constexpr double kMaxDuration_s = 600.0;
+
+const std::vector<TaskPhase>& AllPhases() {
+  static const std::vector<TaskPhase> phases = {TaskPhase::kHold, TaskPhase::kEngage,
+                                                TaskPhase::kUnscrew, TaskPhase::kRelease,
+                                                TaskPhase::kInteraction};
+  return phases;
+}
+
+bool ValidCaseName(const std::string& name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+  });
+}
+
+bool EndsWith(const std::string& s, const std::string& tail) {
+  return s.size() > tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// Parses JSON text, rejecting duplicate keys (nlohmann would keep the last).
+json ParseStrictJson(const std::string& text, const std::string& file) {
+  std::vector<std::set<std::string>> keys;
+  const json::parser_callback_t callback = [&](int, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start: keys.emplace_back(); break;
+      case json::parse_event_t::object_end: keys.pop_back(); break;
+      case json::parse_event_t::key:
+        if (!keys.back().insert(parsed.get<std::string>()).second) {
+          throw InputError(file + ": duplicate key \"" + parsed.get<std::string>() +
+                           "\" in an object; each key may appear once");
+        }
+        break;
+      default: break;
+    }
+    return true;
+  };
+  try {
+    return json::parse(text, callback);
+  } catch (const json::parse_error& e) {
+    throw InputError(file + ": not valid JSON: " + e.what());
+  }
+}
+
+Trigger ReadTrigger(const json& value, const std::string& location, double duration_s,
+                    const CellParams& cell, const TaskParams& task) {
+  const std::string kinds =
+      "exactly one of {\"time_s\": t}, {\"phase\": name, \"delay_s\": d}, {\"screw_rise_mm\": r}";
+  if (!value.is_object()) ThrowBadValue(location, value, "must be an object with " + kinds);
+  const int count = static_cast<int>(value.contains("time_s")) +
+                    static_cast<int>(value.contains("phase")) +
+                    static_cast<int>(value.contains("screw_rise_mm"));
+  if (count != 1) ThrowBadValue(location, value, "must have " + kinds);
+
+  const std::string never = "; it can never fire: the case ends at duration_s = " +
+                            FormatNumber(duration_s) + " s";
+  const Interval before_end = Interval::ClosedOpen(0.0, duration_s);
+  Trigger trigger;
+  if (value.contains("time_s")) {
+    const JsonObjectReader r(value, location, {"time_s"}, "trigger");
+    trigger.kind = Trigger::Kind::kTime;
+    const json& t = r.Get("time_s");
+    if (t.is_number() && t.get<double>() >= duration_s) {
+      ThrowBadValue(r.Location("time_s"), t, "must be in " + before_end.ToString() + " (s)" + never);
+    }
+    trigger.time_s = r.CheckNumber("time_s", before_end, "s");
+  } else if (value.contains("phase")) {
+    const JsonObjectReader r(value, location, {"phase", "delay_s"}, "trigger");
+    trigger.kind = Trigger::Kind::kPhase;
+    std::vector<std::string> names;
+    for (TaskPhase p : AllPhases()) names.emplace_back(TaskPhaseName(p));
+    const json& phase = r.Get("phase");
+    const auto it = phase.is_string() ? std::find(names.begin(), names.end(), phase.get<std::string>())
+                                      : names.end();
+    if (it == names.end()) ThrowBadValue(r.Location("phase"), phase, "must be one of " + JoinNames(names));
+    trigger.phase = AllPhases()[static_cast<std::size_t>(it - names.begin())];
+    if (r.Has("delay_s")) {
+      const json& d = r.Get("delay_s");
+      if (d.is_number() && d.get<double>() >= duration_s) {
+        ThrowBadValue(r.Location("delay_s"), d, "must be in " + before_end.ToString() + " (s)" + never);
+      }
+    }
+    trigger.delay_s = r.OptionalNumber("delay_s", before_end, "s", 0.0);
+  } else {
+    const JsonObjectReader r(value, location, {"screw_rise_mm"}, "trigger");
+    trigger.kind = Trigger::Kind::kScrewRise;
+    const double planned_mm = cell.planned_length_m * 1e3;
+    const double margin_mm = task.end_margin_m * 1e3;
+    const double stop_mm = planned_mm - margin_mm;
+    const Interval range = Interval::Open(0.0, stop_mm);
+    const json& rise = r.Get("screw_rise_mm");
+    if (rise.is_number() && rise.get<double>() >= stop_mm) {
+      ThrowBadValue(r.Location("screw_rise_mm"), rise,
+                    "must be in " + range.ToString() +
+                        " (mm); it can never fire: the task stops the drill when the screw has "
+                        "risen " + FormatNumber(stop_mm) + " mm (planned length " +
+                        FormatNumber(planned_mm) + " mm - end margin " + FormatNumber(margin_mm) +
+                        " mm)");
+    }
+    trigger.rise_m = r.CheckNumber("screw_rise_mm", range, "mm") * 1e-3;
+  }
+  return trigger;
+}
+
+}  // namespace
+
+const std::vector<std::string>& BuiltinControllerNames() {
+  static const std::vector<std::string> names = {"cartesian_impedance", "hybrid_force_impedance",
+                                                 "energy_aware_impedance"};
+  return names;
+}
+
+const std::vector<std::string>& RegionChannelNames() {
+  static const std::vector<std::string> names = {"bench", "plate", "head", "recess", "human"};
+  return names;
+}
+
+Scenario ParseScenario(const std::string& text, const std::filesystem::path& file,
+                       const FaultRegistry& registry, const CellParams& cell,
+                       const TaskParams& task) {
+  const std::string f = file.string();
+  const json doc = ParseStrictJson(text, f);
+  if (!doc.is_object()) {
+    throw InputError(f + ": the document = " + JsonValueText(doc) +
+                     ": must be a JSON object (a fault case)");
+  }
+  const JsonObjectReader root(doc, f + ": ",
+                              {"name", "description", "duration_s", "controller_overrides",
+                               "faults", "body_regions"},
+                              "a fault case");
+  // JsonObjectReader::Location joins with '/': root pointers read "<file>: /key".
+  Scenario s;
+  s.source = file;
+  s.name = root.RequiredString("name", "non-empty string of [a-z0-9_]");
+  if (!ValidCaseName(s.name)) {
+    ThrowBadValue(root.Location("name"), root.Get("name"), "must be a non-empty string of [a-z0-9_]");
+  }
+  s.description = root.RequiredString("description", "string");
+  s.duration_s = root.RequiredNumber("duration_s", Interval::OpenClosed(0.0, kMaxDuration_s), "s",
+                                     "number of seconds in (0, 600]");
+
+  if (root.Has("controller_overrides")) {
+    const json& overrides = root.Get("controller_overrides");
+    const std::string loc = root.Location("controller_overrides");
+    const std::string allowed_names =
+        JoinNames(BuiltinControllerNames()) + ", or a plugin label ending in \".so\"";
+    if (!overrides.is_object()) {
+      ThrowBadValue(loc, overrides, "must be an object: controller name -> object of parameters");
+    }
+    for (const auto& [name, params] : overrides.items()) {
+      const auto& builtin = BuiltinControllerNames();
+      const bool known = std::find(builtin.begin(), builtin.end(), name) != builtin.end() ||
+                         EndsWith(name, ".so");
+      if (!known) ThrowBadValue(loc + "/" + JsonPointerToken(name), params, "unknown controller \"" + name + "\"; allowed: " + allowed_names);
+      if (!params.is_object()) {
+        ThrowBadValue(loc + "/" + JsonPointerToken(name), params, "must be an object of controller parameters");
+      }
+      s.controller_overrides[name] = params;
+    }
+  }
+
+  root.Require("faults", "array of faults, may be empty");
+  const json& faults = root.Get("faults");
+  if (!faults.is_array()) ThrowBadValue(root.Location("faults"), faults, "must be an array of faults");
+  for (std::size_t i = 0; i < faults.size(); ++i) {
+    const std::string pointer = "/faults/" + std::to_string(i);
+    const std::string where = f + ": " + pointer;
+    const JsonObjectReader fr(faults[i], where, {"type", "trigger", "params"},
+                              "a fault: type, trigger, params");
+    FaultSpec spec;
+    spec.pointer = pointer;
+    spec.type = fr.RequiredString("type", "fault type, one of " + JoinNames(registry.Types()));
+    if (!registry.Has(spec.type)) {
+      ThrowBadValue(fr.Location("type"), fr.Get("type"),
+                    "unknown fault type; known: " + JoinNames(registry.Types()));
+    }
+    fr.Require("trigger", "object with one of time_s, phase (+ delay_s), screw_rise_mm");
+    spec.trigger = ReadTrigger(fr.Get("trigger"), fr.Location("trigger"), s.duration_s, cell, task);
+    if (fr.Has("params")) spec.params = fr.Get("params");
+    // Validates the parameters; the injector itself is not kept.
+    (void)registry.Create(spec, where);
+    s.faults.push_back(std::move(spec));
+  }
+
+  if (root.Has("body_regions")) {
+    const JsonObjectReader regions(root.Get("body_regions"), root.Location("body_regions"),
+                                   RegionChannelNames(),
+                                   "contact channel -> ISO/TS 15066 body area number");
+    for (const std::string& channel : RegionChannelNames()) {
+      if (!regions.Has(channel)) continue;
+      const json& v = regions.Get(channel);
+      if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > 29) {
+        ThrowBadValue(regions.Location(channel), v,
+                      "must be an integer in [1, 29] (ISO/TS 15066 body area number, e.g. 22 = palm)");
+      }
+      s.regions.push_back({channel, v.get<int>()});
+    }
+  }
+  return s;
+}
+
+Scenario LoadScenario(const std::filesystem::path& file, const FaultRegistry& registry,
+                      const CellParams& cell, const TaskParams& task) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file.string() + ": cannot open the case file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return ParseScenario(text.str(), file, registry, cell, task);
+}
+
+std::filesystem::path DefaultCasesDir() { return FAULTBENCH_CASES_DIR; }
+
+std::vector<std::filesystem::path> DefaultCaseFiles() {
+  std::vector<std::filesystem::path> files;
+  for (const char* name :
+       {"nominal", "broken_shaft", "stripped_head", "bit_slip", "human_push", "paper_protocol"}) {
+    files.push_back(DefaultCasesDir() / (std::string(name) + ".json"));
+  }
+  return files;
+}
+
+}  // namespace faultbench

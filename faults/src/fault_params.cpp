@@ -1,0 +1,79 @@
+#include "faultbench/fault_params.h"
+
+#include <algorithm>
+
+#include "faultbench/error.h"
+
+namespace faultbench {
+
+double ParamValues::Number(const std::string& key) const {
+  FB_CHECK(values_.contains(key) && values_.at(key).is_number(), "no number parameter " << key);
+  return values_.at(key).get<double>();
+}
+
+Eigen::Vector3d ParamValues::Direction(const std::string& key) const {
+  FB_CHECK(values_.contains(key) && values_.at(key).is_array(), "no direction parameter " << key);
+  const nlohmann::json& v = values_.at(key);
+  const Eigen::Vector3d d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+  FB_CHECK(d.norm() > 0.0, "zero direction " << key);
+  return d.normalized();
+}
+
+bool ParamValues::Given(const std::string& key) const {
+  return std::find(given_.begin(), given_.end(), key) != given_.end();
+}
+
+ParamValues ValidateParams(const nlohmann::json& params, const std::vector<ParamSpec>& specs,
+                           const std::string& where) {
+  std::vector<std::string> keys;
+  for (const ParamSpec& spec : specs) keys.push_back(spec.key);
+  const JsonObjectReader reader(params, where + "/params", keys, "parameters of the fault");
+  ParamValues out;
+  for (const ParamSpec& spec : specs) {
+    if (!reader.Has(spec.key)) {
+      out.values_[spec.key] = spec.default_value;
+      continue;
+    }
+    out.given_.push_back(spec.key);
+    switch (spec.kind) {
+      case ParamSpec::Kind::kNumber:
+        out.values_[spec.key] = reader.CheckNumber(spec.key, spec.range, spec.unit);
+        break;
+      case ParamSpec::Kind::kDirection: {
+        const nlohmann::json& v = reader.Get(spec.key);
+        const std::string allowed =
+            "must be a non-zero 3-vector of numbers [x, y, z] (" + spec.unit + ")";
+        const bool shape = v.is_array() && v.size() == 3 &&
+                           std::all_of(v.begin(), v.end(), [](const nlohmann::json& c) {
+                             return c.is_number();
+                           });
+        if (!shape) ThrowBadValue(reader.Location(spec.key), v, allowed);
+        const Eigen::Vector3d d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+        if (!(d.norm() > 0.0)) ThrowBadValue(reader.Location(spec.key), v, allowed);
+        out.values_[spec.key] = v;
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+std::string DescribeParams(const ParamValues& values, const std::vector<ParamSpec>& specs,
+                           const std::string& indent) {
+  std::string out;
+  for (const ParamSpec& spec : specs) {
+    out += indent + spec.key + " = ";
+    if (spec.kind == ParamSpec::Kind::kNumber) {
+      out += FormatNumber(values.Number(spec.key)) + " " + spec.unit;
+    } else {
+      const Eigen::Vector3d d = values.Direction(spec.key);
+      out += "[" + FormatNumber(d.x()) + ", " + FormatNumber(d.y()) + ", " + FormatNumber(d.z()) +
+             "] (" + spec.unit + ")";
+    }
+    if (!values.Given(spec.key)) out += " (default)";
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace faultbench
