@@ -1,0 +1,464 @@
+#include "faultbench/case_file.h"
+
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+namespace faultbench {
+namespace {
+
+using nlohmann::json;
+using test::LoadError;
+using test::Parse;
+using test::ValidCase;
+
+TEST(CaseFile, ValidCaseLoadsEveryField) {
+  json doc = ValidCase();
+  doc["controller_overrides"] = {{"energy_aware_impedance", {{"k", 1}}}, {"libmine.so", json::object()}};
+  const Scenario s = Parse(doc.dump());
+  EXPECT_EQ(s.source, "x.json");
+  EXPECT_EQ(s.name, "all_faults");
+  EXPECT_EQ(s.description, "every fault once");
+  EXPECT_EQ(s.duration_s, 40.0);
+  ASSERT_EQ(s.faults.size(), 4u);
+  EXPECT_EQ(s.faults[0].type, "broken_shaft");
+  EXPECT_EQ(s.faults[0].pointer, "/faults/0");
+  EXPECT_EQ(s.faults[0].trigger.kind, Trigger::Kind::kTime);
+  EXPECT_EQ(s.faults[0].params, json({{"length_deficit_mm", 10}}));
+  EXPECT_EQ(s.faults[1].trigger.kind, Trigger::Kind::kScrewRise);
+  EXPECT_DOUBLE_EQ(s.faults[1].trigger.rise_m, 0.008);
+  EXPECT_EQ(s.faults[2].params, json::object());  // absent: defaults apply
+  EXPECT_EQ(s.faults[3].trigger.kind, Trigger::Kind::kPhase);
+  EXPECT_EQ(s.faults[3].trigger.phase, TaskPhase::kInteraction);
+  EXPECT_EQ(s.faults[3].trigger.delay_s, 2.0);
+  ASSERT_EQ(s.regions.size(), 1u);
+  EXPECT_EQ(s.regions[0].channel, "human");
+  EXPECT_EQ(s.regions[0].area_number, 22);
+  ASSERT_EQ(s.controller_overrides.size(), 2u);
+  EXPECT_EQ(s.controller_overrides.at("energy_aware_impedance"), json({{"k", 1}}));
+}
+
+TEST(CaseFile, PhaseTriggerDelayDefaultsToZeroAndEveryPhaseNameWorks) {
+  for (const char* phase : {"hold", "engage", "unscrew", "release", "interaction"}) {
+    json doc = ValidCase();
+    doc["faults"][3]["trigger"] = {{"phase", phase}};
+    const Scenario s = Parse(doc.dump());
+    EXPECT_EQ(TaskPhaseName(s.faults[3].trigger.phase), phase);
+    EXPECT_EQ(s.faults[3].trigger.delay_s, 0.0);
+  }
+}
+
+TEST(CaseFile, ShippedCasesLoadInSuiteOrder) {
+  const std::vector<std::filesystem::path> files = DefaultCaseFiles();
+  const std::vector<std::string> names = {"nominal",  "broken_shaft", "stripped_head",
+                                          "bit_slip", "human_push",   "paper_protocol"};
+  ASSERT_EQ(files.size(), names.size());
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    SCOPED_TRACE(files[i].string());
+    EXPECT_EQ(files[i].filename(), names[i] + ".json");
+    const Scenario s = LoadScenario(files[i], BuiltinFaults(), CellParams{}, TaskParams{});
+    EXPECT_EQ(s.name, names[i]);
+    EXPECT_EQ(s.duration_s, 40.0);
+    EXPECT_FALSE(s.description.empty());
+  }
+}
+
+TEST(CaseFile, ShippedCasesHaveTheSpecifiedFaults) {
+  const auto load = [](const char* name) {
+    return LoadScenario(DefaultCasesDir() / (std::string(name) + ".json"), BuiltinFaults(),
+                        CellParams{}, TaskParams{});
+  };
+  EXPECT_TRUE(load("nominal").faults.empty());
+  const Scenario broken = load("broken_shaft");
+  ASSERT_EQ(broken.faults.size(), 1u);
+  EXPECT_EQ(broken.faults[0].trigger.kind, Trigger::Kind::kTime);
+  EXPECT_EQ(broken.faults[0].trigger.time_s, 0.0);
+  EXPECT_EQ(broken.faults[0].params.at("length_deficit_mm"), 10);
+  const Scenario stripped = load("stripped_head");
+  ASSERT_EQ(stripped.faults.size(), 1u);
+  EXPECT_DOUBLE_EQ(stripped.faults[0].trigger.rise_m, 0.008);
+  const Scenario slip = load("bit_slip");
+  ASSERT_EQ(slip.faults.size(), 1u);
+  EXPECT_DOUBLE_EQ(slip.faults[0].trigger.rise_m, 0.012);
+  EXPECT_EQ(slip.faults[0].params.at("force_n"), 15);
+  for (const char* name : {"human_push", "paper_protocol"}) {
+    const Scenario s = load(name);
+    const FaultSpec& push = s.faults.back();
+    EXPECT_EQ(push.type, "human_push");
+    EXPECT_EQ(push.trigger.phase, TaskPhase::kInteraction);
+    EXPECT_EQ(push.trigger.delay_s, 2.0);
+    EXPECT_EQ(push.params, json::object());
+    ASSERT_EQ(s.regions.size(), 1u);
+    EXPECT_EQ(s.regions[0].channel, "human");
+    EXPECT_EQ(s.regions[0].area_number, 22);
+  }
+  const Scenario paper = load("paper_protocol");
+  ASSERT_EQ(paper.faults.size(), 2u);
+  EXPECT_EQ(paper.faults[0].type, "broken_shaft");
+  EXPECT_EQ(paper.faults[0].params.at("length_deficit_mm"), 10);
+}
+
+// --- unknown keys ---
+
+TEST(CaseFile, UnknownTopLevelKey) {
+  json doc = ValidCase();
+  doc["durations"] = 3;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /durations = 3: unknown key; allowed: name, description, duration_s, "
+            "controller_overrides, faults, body_regions");
+}
+
+TEST(CaseFile, UnknownKeyInFault) {
+  json doc = ValidCase();
+  doc["faults"][1]["when"] = "now";
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/1/when = \"now\": unknown key; allowed: type, trigger, params");
+}
+
+TEST(CaseFile, UnknownKeyInTrigger) {
+  json doc = ValidCase();
+  doc["faults"][0]["trigger"]["delay_s"] = 1;
+  EXPECT_EQ(LoadError(doc), "x.json: /faults/0/trigger/delay_s = 1: unknown key; allowed: time_s");
+  doc = ValidCase();
+  doc["faults"][3]["trigger"]["delay"] = 1;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/3/trigger/delay = 1: unknown key; allowed: phase, delay_s");
+}
+
+TEST(CaseFile, UnknownKeyInParams) {
+  json doc = ValidCase();
+  doc["faults"][0]["params"]["length_deficit"] = 10;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/0/params/length_deficit = 10: unknown key; allowed: length_deficit_mm");
+}
+
+TEST(CaseFile, UnknownBodyRegionChannel) {
+  json doc = ValidCase();
+  doc["body_regions"]["hand"] = 22;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /body_regions/hand = 22: unknown key; allowed: bench, plate, head, recess, human");
+}
+
+TEST(CaseFile, UnknownControllerName) {
+  json doc = ValidCase();
+  doc["controller_overrides"] = {{"impedance", json::object()}};
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /controller_overrides/impedance = {}: unknown controller \"impedance\"; "
+            "allowed: cartesian_impedance, hybrid_force_impedance, energy_aware_impedance, or a "
+            "plugin label ending in \".so\"");
+}
+
+// --- wrong types ---
+
+TEST(CaseFile, WrongTypes) {
+  json doc = ValidCase();
+  doc["duration_s"] = "40";
+  EXPECT_EQ(LoadError(doc), "x.json: /duration_s = \"40\": must be a number in (0, 600] (s)");
+  doc = ValidCase();
+  doc["duration_s"] = true;
+  EXPECT_EQ(LoadError(doc), "x.json: /duration_s = true: must be a number in (0, 600] (s)");
+  doc = ValidCase();
+  doc["name"] = 3;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /name = 3: must be a string (non-empty string of [a-z0-9_])");
+  doc = ValidCase();
+  doc["description"] = json::array();
+  EXPECT_EQ(LoadError(doc), "x.json: /description = []: must be a string (string)");
+  doc = ValidCase();
+  doc["faults"] = json::object();
+  EXPECT_EQ(LoadError(doc), "x.json: /faults = {}: must be an array of faults");
+  doc = ValidCase();
+  doc["faults"][0] = 7;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/0 = 7: must be an object (a fault: type, trigger, params)");
+  doc = ValidCase();
+  doc["faults"][0]["params"] = json::array({10});
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/0/params = [10]: must be an object (parameters of the fault)");
+  doc = ValidCase();
+  doc["faults"][0]["params"]["length_deficit_mm"] = "10";
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/0/params/length_deficit_mm = \"10\": must be a number in [0, 25) (mm)");
+  doc = ValidCase();
+  doc["faults"][3]["params"] = {{"direction", {0, 1}}};
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/3/params/direction = [0,1]: must be a non-zero 3-vector of numbers "
+            "[x, y, z] (base frame, normalised)");
+  doc = ValidCase();
+  doc["faults"][3]["trigger"]["phase"] = 4;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/3/trigger/phase = 4: must be one of hold, engage, unscrew, release, "
+            "interaction");
+  doc = ValidCase();
+  doc["faults"][1]["trigger"] = json::array();
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/1/trigger = []: must be an object with exactly one of "
+            "{\"time_s\": t}, {\"phase\": name, \"delay_s\": d}, {\"screw_rise_mm\": r}");
+  doc = ValidCase();
+  doc["controller_overrides"] = {{"cartesian_impedance", 5}};
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /controller_overrides/cartesian_impedance = 5: must be an object of "
+            "controller parameters");
+  doc = ValidCase();
+  doc["controller_overrides"] = json::array();
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /controller_overrides = []: must be an object: controller name -> object of "
+            "parameters");
+  doc = ValidCase();
+  doc["body_regions"]["human"] = 22.0;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /body_regions/human = 22.0: must be an integer in [1, 29] (ISO/TS 15066 body "
+            "area number, e.g. 22 = palm)");
+}
+
+TEST(CaseFile, DocumentMustBeAnObject) {
+  EXPECT_EQ(LoadError(std::string("[1, 2]")),
+            "x.json: the document = [1,2]: must be a JSON object (a fault case)");
+}
+
+// --- ranges ---
+
+TEST(CaseFile, OutOfRangeValues) {
+  json doc = ValidCase();
+  doc["duration_s"] = 0;
+  EXPECT_EQ(LoadError(doc), "x.json: /duration_s = 0: must be in (0, 600] (s)");
+  doc["duration_s"] = 600.5;
+  EXPECT_EQ(LoadError(doc), "x.json: /duration_s = 600.5: must be in (0, 600] (s)");
+  doc = ValidCase();
+  doc["faults"][0]["params"]["length_deficit_mm"] = -3;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/0/params/length_deficit_mm = -3: must be in [0, 25) (mm)");
+  doc["faults"][0]["params"]["length_deficit_mm"] = 25;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/0/params/length_deficit_mm = 25: must be in [0, 25) (mm)");
+  doc = ValidCase();
+  doc["faults"][1]["params"]["cam_out_force_n"] = 101;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/1/params/cam_out_force_n = 101: must be in [0, 100] (N)");
+  doc = ValidCase();
+  doc["faults"][1]["params"]["direction_deg"] = -181;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/1/params/direction_deg = -181: must be in [-180, 180] (deg)");
+  doc = ValidCase();
+  doc["faults"][2]["params"] = {{"force_n", 0}};
+  EXPECT_EQ(LoadError(doc), "x.json: /faults/2/params/force_n = 0: must be in (0, 100] (N)");
+  doc = ValidCase();
+  doc["faults"][2]["params"] = {{"max_push_s", 0}};
+  EXPECT_EQ(LoadError(doc), "x.json: /faults/2/params/max_push_s = 0: must be in (0, 10] (s)");
+  doc = ValidCase();
+  doc["faults"][3]["params"] = {{"direction", {0, 0, 0}}};
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/3/params/direction = [0,0,0]: must be a non-zero 3-vector of numbers "
+            "[x, y, z] (base frame, normalised)");
+  doc["faults"][3]["params"] = {{"force_limit_n", 301}};
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/3/params/force_limit_n = 301: must be in (0, 300] (N)");
+  doc["faults"][3]["params"] = {{"max_displacement_m", 0.7}};
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/3/params/max_displacement_m = 0.7: must be in (0, 0.6] (m)");
+  doc["faults"][3]["params"] = {{"speed_m_per_s", 0}};
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/3/params/speed_m_per_s = 0: must be in (0, 1] (m/s)");
+  doc["faults"][3]["params"] = {{"hold_s", -1}};
+  EXPECT_EQ(LoadError(doc), "x.json: /faults/3/params/hold_s = -1: must be in [0, 10] (s)");
+  doc["faults"][3]["params"] = {{"release_speed_m_per_s", 3.5}};
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/3/params/release_speed_m_per_s = 3.5: must be in (0, 3] (m/s)");
+  doc = ValidCase();
+  doc["faults"][0]["trigger"]["time_s"] = -1;
+  EXPECT_EQ(LoadError(doc), "x.json: /faults/0/trigger/time_s = -1: must be in [0, 40) (s)");
+  doc = ValidCase();
+  doc["faults"][3]["trigger"]["delay_s"] = -0.5;
+  EXPECT_EQ(LoadError(doc), "x.json: /faults/3/trigger/delay_s = -0.5: must be in [0, 40) (s)");
+  doc = ValidCase();
+  doc["faults"][1]["trigger"]["screw_rise_mm"] = 0;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/1/trigger/screw_rise_mm = 0: must be in (0, 24.5) (mm)");
+  doc = ValidCase();
+  doc["faults"][3]["trigger"]["phase"] = "unscrewing";
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/3/trigger/phase = \"unscrewing\": must be one of hold, engage, "
+            "unscrew, release, interaction");
+}
+
+TEST(CaseFile, NameMustBeLowerCaseIdentifier) {
+  for (const char* bad : {"", "Broken", "broken-shaft", "a b"}) {
+    json doc = ValidCase();
+    doc["name"] = bad;
+    EXPECT_EQ(LoadError(doc), "x.json: /name = \"" + std::string(bad) +
+                                  "\": must be a non-empty string of [a-z0-9_]");
+  }
+}
+
+TEST(CaseFile, BodyRegionNumberOutOfRange) {
+  for (int bad : {0, 30, -22}) {
+    json doc = ValidCase();
+    doc["body_regions"]["human"] = bad;
+    EXPECT_EQ(LoadError(doc), "x.json: /body_regions/human = " + std::to_string(bad) +
+                                  ": must be an integer in [1, 29] (ISO/TS 15066 body area "
+                                  "number, e.g. 22 = palm)");
+  }
+  json doc = ValidCase();
+  doc["body_regions"] = {{"bench", 1}, {"plate", 29}, {"head", 5}, {"recess", 6}, {"human", 22}};
+  EXPECT_EQ(Parse(doc.dump()).regions.size(), 5u);
+}
+
+// --- missing ---
+
+TEST(CaseFile, MissingRequiredKeys) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"name", "x.json: /name: missing; required (non-empty string of [a-z0-9_])"},
+      {"description", "x.json: /description: missing; required (string)"},
+      {"duration_s", "x.json: /duration_s: missing; required (number of seconds in (0, 600])"},
+      {"faults", "x.json: /faults: missing; required (array of faults, may be empty)"},
+  };
+  for (const auto& [key, message] : cases) {
+    json doc = ValidCase();
+    doc.erase(key);
+    EXPECT_EQ(LoadError(doc), message);
+  }
+  json doc = ValidCase();
+  doc["faults"][0].erase("type");
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/0/type: missing; required (fault type, one of broken_shaft, "
+            "stripped_head, bit_slip, human_push)");
+  doc = ValidCase();
+  doc["faults"][0].erase("trigger");
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/0/trigger: missing; required (object with one of time_s, phase (+ "
+            "delay_s), screw_rise_mm)");
+}
+
+TEST(CaseFile, TriggerNeedsExactlyOneKind) {
+  const std::string expected_tail =
+      ": must have exactly one of {\"time_s\": t}, {\"phase\": name, \"delay_s\": d}, "
+      "{\"screw_rise_mm\": r}";
+  json doc = ValidCase();
+  doc["faults"][0]["trigger"] = json::object();
+  EXPECT_EQ(LoadError(doc), "x.json: /faults/0/trigger = {}" + expected_tail);
+  doc["faults"][0]["trigger"] = {{"time_s", 0}, {"screw_rise_mm", 3}};
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/0/trigger = {\"screw_rise_mm\":3,\"time_s\":0}" + expected_tail);
+  doc["faults"][0]["trigger"] = {{"delay_s", 2}};
+  EXPECT_EQ(LoadError(doc), "x.json: /faults/0/trigger = {\"delay_s\":2}" + expected_tail);
+}
+
+// --- triggers that can never fire ---
+
+TEST(CaseFile, TimeTriggerAtOrAfterTheEndNeverFires) {
+  json doc = ValidCase();
+  doc["faults"][0]["trigger"]["time_s"] = 40;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/0/trigger/time_s = 40: must be in [0, 40) (s); it can never fire: "
+            "the case ends at duration_s = 40 s");
+}
+
+TEST(CaseFile, PhaseDelayAtOrAfterTheEndNeverFires) {
+  json doc = ValidCase();
+  doc["duration_s"] = 30;
+  doc["faults"][3]["trigger"]["delay_s"] = 45;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/3/trigger/delay_s = 45: must be in [0, 30) (s); it can never fire: "
+            "the case ends at duration_s = 30 s");
+}
+
+TEST(CaseFile, ScrewRiseBeyondTheDrillStopNeverFires) {
+  json doc = ValidCase();
+  doc["faults"][1]["trigger"]["screw_rise_mm"] = 24.5;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/1/trigger/screw_rise_mm = 24.5: must be in (0, 24.5) (mm); it can "
+            "never fire: the task stops the drill when the screw has risen 24.5 mm (planned "
+            "length 25 mm - end margin 0.5 mm)");
+  doc["faults"][1]["trigger"]["screw_rise_mm"] = 24.4;
+  EXPECT_NO_THROW(Parse(doc.dump()));
+}
+
+TEST(CaseFile, ScrewRiseBoundFollowsCellAndTaskParameters) {
+  CellParams cell;
+  cell.planned_length_m = 0.010;
+  TaskParams task;
+  task.end_margin_m = 0.001;
+  json doc = ValidCase();
+  doc["faults"][1]["trigger"]["screw_rise_mm"] = 9.5;
+  try {
+    ParseScenario(doc.dump(), "x.json", BuiltinFaults(), cell, task);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "x.json: /faults/1/trigger/screw_rise_mm = 9.5: must be in (0, 9) (mm); it can "
+              "never fire: the task stops the drill when the screw has risen 9 mm (planned "
+              "length 10 mm - end margin 1 mm)");
+  }
+}
+
+// --- types, JSON, files ---
+
+TEST(CaseFile, UnknownFaultTypeNamesTheKnownTypes) {
+  json doc = ValidCase();
+  doc["faults"][2]["type"] = "bit_slipped";
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/2/type = \"bit_slipped\": unknown fault type; known: broken_shaft, "
+            "stripped_head, bit_slip, human_push");
+}
+
+TEST(CaseFile, BadJsonNamesFileAndPosition) {
+  const std::string message = LoadError(std::string("{\n  \"name\": \"x\",\n  \"duration_s\": 4O\n}"));
+  EXPECT_EQ(message.rfind("x.json: not valid JSON: ", 0), 0u) << message;
+  EXPECT_NE(message.find("line 3, column"), std::string::npos) << message;
+  EXPECT_NE(message.find("parse error"), std::string::npos) << message;
+}
+
+TEST(CaseFile, DuplicateKeysAreRejected) {
+  const std::string text = R"({"name": "a", "name": "b", "description": "", "duration_s": 1, "faults": []})";
+  EXPECT_EQ(LoadError(text),
+            "x.json: duplicate key \"name\" in an object; each key may appear once");
+}
+
+TEST(CaseFile, MissingFileIsAnInputError) {
+  const std::filesystem::path file = "/nonexistent/dir/case.json";
+  try {
+    LoadScenario(file, BuiltinFaults(), CellParams{}, TaskParams{});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/dir/case.json: cannot open the case file");
+  }
+}
+
+TEST(CaseFile, LoadScenarioReadsAFileAndNamesItInMessages) {
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / "faultbench_case_file_test.json";
+  json doc = ValidCase();
+  {
+    std::ofstream out(file);
+    out << doc.dump(2);
+  }
+  EXPECT_EQ(LoadScenario(file, BuiltinFaults(), CellParams{}, TaskParams{}).faults.size(), 4u);
+  doc["faults"][0]["params"]["length_deficit_mm"] = -3;
+  {
+    std::ofstream out(file);
+    out << doc.dump(2);
+  }
+  try {
+    LoadScenario(file, BuiltinFaults(), CellParams{}, TaskParams{});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              file.string() + ": /faults/0/params/length_deficit_mm = -3: must be in [0, 25) (mm)");
+  }
+  std::filesystem::remove(file);
+}
+
+TEST(CaseFile, EmptyFaultListIsValid) {
+  json doc = ValidCase();
+  doc["faults"] = json::array();
+  doc.erase("body_regions");
+  const Scenario s = Parse(doc.dump());
+  EXPECT_TRUE(s.faults.empty());
+  EXPECT_TRUE(s.regions.empty());
+  EXPECT_TRUE(s.controller_overrides.empty());
+}
+
+}  // namespace
+}  // namespace faultbench

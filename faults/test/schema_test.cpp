@@ -1,0 +1,246 @@
+// case.schema.json and the loader describe the same format: every property
+// the schema lists is accepted by the loader, with the same defaults and
+// bounds, and every key the schema does not list is rejected.
+#include <fstream>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "faultbench/builtin_faults.h"
+#include "test_support.h"
+
+namespace faultbench {
+namespace {
+
+using nlohmann::json;
+using test::LoadError;
+using test::Parse;
+using test::ValidCase;
+
+json Schema() {
+  std::ifstream in(std::string(FAULTBENCH_SOURCE_DIR) + "/faults/cases/case.schema.json");
+  EXPECT_TRUE(in.good());
+  return json::parse(in);
+}
+
+std::set<std::string> Keys(const json& properties) {
+  std::set<std::string> keys;
+  for (const auto& [key, value] : properties.items()) keys.insert(key);
+  return keys;
+}
+
+// The "allowed: a, b" list of the loader's unknown-key message.
+std::set<std::string> AllowedFromError(const std::string& message) {
+  const std::string marker = "unknown key; allowed: ";
+  const std::size_t at = message.find(marker);
+  EXPECT_NE(at, std::string::npos) << message;
+  std::set<std::string> keys;
+  if (at == std::string::npos) return keys;
+  std::string rest = message.substr(at + marker.size());
+  std::size_t pos = 0;
+  while ((pos = rest.find(", ")) != std::string::npos) {
+    keys.insert(rest.substr(0, pos));
+    rest.erase(0, pos + 2);
+  }
+  keys.insert(rest);
+  return keys;
+}
+
+const json& FaultBranch(const json& schema, const std::string& type) {
+  for (const json& branch : schema["$defs"]["fault"]["oneOf"]) {
+    if (branch["properties"]["type"]["const"] == type) return branch;
+  }
+  ADD_FAILURE() << "no schema branch for " << type;
+  static const json empty = json::object();
+  return empty;
+}
+
+int FaultIndex(const std::string& type) {
+  const json doc = ValidCase();
+  for (std::size_t i = 0; i < doc["faults"].size(); ++i) {
+    if (doc["faults"][i]["type"] == type) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+TEST(Schema, IsDraft202012AndNamesTheRequiredTopLevelKeys) {
+  const json schema = Schema();
+  EXPECT_EQ(schema["$schema"], "https://json-schema.org/draft/2020-12/schema");
+  EXPECT_EQ(schema["additionalProperties"], false);
+  for (const json& key : schema["required"]) {
+    json doc = ValidCase();
+    doc.erase(key.get<std::string>());
+    EXPECT_NE(LoadError(doc).find(": missing; required"), std::string::npos) << key;
+  }
+  // Optional top-level keys may be left out.
+  json doc = ValidCase();
+  for (const std::string& key : Keys(schema["properties"])) {
+    const auto& req = schema["required"];
+    if (std::find(req.begin(), req.end(), key) == req.end()) doc.erase(key);
+  }
+  EXPECT_NO_THROW(Parse(doc.dump()));
+}
+
+TEST(Schema, TopLevelPropertiesAreExactlyTheLoaders) {
+  const json schema = Schema();
+  json doc = ValidCase();
+  doc["controller_overrides"] = {{"cartesian_impedance", json::object()}};
+  for (const std::string& key : Keys(schema["properties"])) EXPECT_TRUE(doc.contains(key)) << key;
+  EXPECT_NO_THROW(Parse(doc.dump()));
+  doc["not_in_schema"] = 1;
+  EXPECT_EQ(AllowedFromError(LoadError(doc)), Keys(schema["properties"]));
+}
+
+TEST(Schema, ControllerOverrideNamesAgree) {
+  const json names = Schema()["properties"]["controller_overrides"]["propertyNames"]["anyOf"];
+  const std::vector<std::string> enumerated = names[0]["enum"];
+  EXPECT_EQ(enumerated, BuiltinControllerNames());
+  for (const std::string& name : enumerated) {
+    json doc = ValidCase();
+    doc["controller_overrides"] = {{name, {{"any", "thing"}}}};
+    EXPECT_NO_THROW(Parse(doc.dump())) << name;
+  }
+  EXPECT_EQ(names[1]["pattern"], "^.+\\.so$");
+}
+
+TEST(Schema, FaultTypesAndFaultKeysAgree) {
+  const json schema = Schema();
+  std::vector<std::string> types;
+  for (const json& branch : schema["$defs"]["fault"]["oneOf"]) {
+    types.push_back(branch["properties"]["type"]["const"]);
+    EXPECT_EQ(branch["additionalProperties"], false);
+    json doc = ValidCase();
+    doc["faults"][0]["not_in_schema"] = 1;
+    EXPECT_EQ(AllowedFromError(LoadError(doc)), Keys(branch["properties"]));
+  }
+  EXPECT_EQ(types, BuiltinFaults().Types());
+  const std::vector<std::string> required = schema["$defs"]["fault"]["required"];
+  EXPECT_EQ(required, (std::vector<std::string>{"type", "trigger"}));
+}
+
+TEST(Schema, TriggerKindsAgree) {
+  const json branches = Schema()["$defs"]["trigger"]["oneOf"];
+  ASSERT_EQ(branches.size(), 3u);
+  // Each kind: its keys are the loader's, and a value the schema allows loads.
+  const std::vector<json> examples = {{{"time_s", 0}}, {{"phase", "hold"}}, {{"screw_rise_mm", 1}}};
+  for (std::size_t k = 0; k < branches.size(); ++k) {
+    const json& branch = branches[k];
+    EXPECT_EQ(branch["additionalProperties"], false);
+    json doc = ValidCase();
+    doc["faults"][0]["trigger"] = examples[k];
+    EXPECT_TRUE(branch["properties"].contains(examples[k].begin().key()));
+    EXPECT_NO_THROW(Parse(doc.dump()));
+    doc["faults"][0]["trigger"]["not_in_schema"] = 1;
+    EXPECT_EQ(AllowedFromError(LoadError(doc)), Keys(branch["properties"]));
+  }
+  // Every phase the schema lists loads; delay_s's default is the loader's.
+  for (const json& phase : branches[1]["properties"]["phase"]["enum"]) {
+    json doc = ValidCase();
+    doc["faults"][3]["trigger"] = {{"phase", phase}};
+    EXPECT_EQ(TaskPhaseName(Parse(doc.dump()).faults[3].trigger.phase), phase.get<std::string>());
+  }
+  EXPECT_EQ(branches[1]["properties"]["delay_s"]["default"], 0);
+  // Screw-rise bounds: the schema's exclusive maximum is the default limit.
+  const double max_mm = branches[2]["properties"]["screw_rise_mm"]["exclusiveMaximum"];
+  json doc = ValidCase();
+  doc["faults"][1]["trigger"]["screw_rise_mm"] = max_mm;
+  EXPECT_NE(LoadError(doc).find("can never fire"), std::string::npos);
+  doc["faults"][1]["trigger"]["screw_rise_mm"] = max_mm - 1e-6;
+  EXPECT_NO_THROW(Parse(doc.dump()));
+  doc["faults"][1]["trigger"]["screw_rise_mm"] =
+      branches[2]["properties"]["screw_rise_mm"]["exclusiveMinimum"];
+  EXPECT_NE(LoadError(doc), "no error");
+}
+
+// Checks one bound of a number property in both the schema and the loader.
+void CheckBound(json doc, int fault, const std::string& key, const json& property,
+                const Interval& range) {
+  const auto with = [&](double value) {
+    doc["faults"][fault]["params"] = {{key, value}};
+    return LoadError(doc);
+  };
+  if (property.contains("minimum")) {
+    EXPECT_TRUE(range.lo_closed) << key;
+    EXPECT_EQ(property["minimum"].get<double>(), range.lo) << key;
+    EXPECT_EQ(with(range.lo), "no error") << key;
+  } else {
+    ASSERT_TRUE(property.contains("exclusiveMinimum")) << key;
+    EXPECT_FALSE(range.lo_closed) << key;
+    EXPECT_EQ(property["exclusiveMinimum"].get<double>(), range.lo) << key;
+    EXPECT_NE(with(range.lo), "no error") << key;
+  }
+  if (property.contains("maximum")) {
+    EXPECT_TRUE(range.hi_closed) << key;
+    EXPECT_EQ(property["maximum"].get<double>(), range.hi) << key;
+    EXPECT_EQ(with(range.hi), "no error") << key;
+  } else {
+    ASSERT_TRUE(property.contains("exclusiveMaximum")) << key;
+    EXPECT_FALSE(range.hi_closed) << key;
+    EXPECT_EQ(property["exclusiveMaximum"].get<double>(), range.hi) << key;
+    EXPECT_NE(with(range.hi), "no error") << key;
+  }
+}
+
+TEST(Schema, ParamsOfEveryTypeAgreeInKeysDefaultsAndBounds) {
+  const json schema = Schema();
+  for (const FaultType& type : BuiltinFaultTypes()) {
+    SCOPED_TRACE(type.type);
+    const json& params = FaultBranch(schema, type.type)["properties"]["params"];
+    EXPECT_EQ(params["additionalProperties"], false);
+    const int fault = FaultIndex(type.type);
+    ASSERT_GE(fault, 0);
+    // Every schema property with its schema default is accepted.
+    json doc = ValidCase();
+    doc["faults"][fault]["params"] = json::object();
+    for (const auto& [key, property] : params["properties"].items()) {
+      doc["faults"][fault]["params"][key] = property["default"];
+    }
+    EXPECT_NO_THROW(Parse(doc.dump()));
+    // A key the schema does not list is rejected, naming exactly its keys.
+    doc["faults"][fault]["params"]["not_in_schema"] = 1;
+    EXPECT_EQ(AllowedFromError(LoadError(doc)), Keys(params["properties"]));
+    // The same defaults and bounds as the injector's table.
+    ASSERT_EQ(params["properties"].size(), type.params.size());
+    for (const ParamSpec& spec : type.params) {
+      SCOPED_TRACE(spec.key);
+      ASSERT_TRUE(params["properties"].contains(spec.key));
+      const json& property = params["properties"][spec.key];
+      EXPECT_EQ(property["default"], spec.default_value);
+      if (spec.kind == ParamSpec::Kind::kNumber) {
+        EXPECT_EQ(property["type"], "number");
+        CheckBound(ValidCase(), fault, spec.key, property, spec.range);
+      } else {
+        EXPECT_EQ(property["type"], "array");
+        EXPECT_EQ(property["minItems"], 3);
+        EXPECT_EQ(property["maxItems"], 3);
+      }
+    }
+  }
+}
+
+TEST(Schema, BodyRegionsAgree) {
+  const json regions = Schema()["properties"]["body_regions"];
+  const json area = Schema()["$defs"]["body_area"];
+  EXPECT_EQ(regions["additionalProperties"], false);
+  std::vector<std::string> channels;
+  for (const auto& [channel, value] : regions["properties"].items()) channels.push_back(channel);
+  std::vector<std::string> expected = RegionChannelNames();
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(channels, expected);  // json objects iterate in sorted order
+  for (const std::string& channel : channels) {
+    for (const json& number : {area["minimum"], area["maximum"]}) {
+      json doc = ValidCase();
+      doc["body_regions"] = {{channel, number}};
+      EXPECT_NO_THROW(Parse(doc.dump())) << channel << " " << number;
+    }
+    json doc = ValidCase();
+    doc["body_regions"] = {{channel, area["maximum"].get<int>() + 1}};
+    EXPECT_NE(LoadError(doc), "no error");
+  }
+  json doc = ValidCase();
+  doc["body_regions"]["not_in_schema"] = 1;
+  EXPECT_EQ(AllowedFromError(LoadError(doc)), Keys(regions["properties"]));
+}
+
+}  // namespace
+}  // namespace faultbench

@@ -1,0 +1,101 @@
+#include "faultbench/timeline.h"
+
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+namespace faultbench {
+namespace {
+
+using nlohmann::json;
+
+bool Contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+TEST(Timeline, NominalScheduleFollowsTheParameters) {
+  const NominalSchedule s = EstimateSchedule(CellParams{}, TaskParams{});
+  EXPECT_DOUBLE_EQ(s.engage_start_s, 0.5);
+  // 15 N / 900 N/m = 16.67 mm at 3 mm/s.
+  EXPECT_DOUBLE_EQ(s.unscrew_start_s, 0.5 + 15.0 / 900.0 / 0.003);
+  // 24.5 mm at 0.8 mm x 2 rev/s.
+  EXPECT_DOUBLE_EQ(s.release_start_s, s.unscrew_start_s + 0.0245 / 0.0016);
+  EXPECT_DOUBLE_EQ(s.interaction_start_s, s.release_start_s + 1.0);
+  TaskParams slow;
+  slow.settle_s = 2.0;
+  slow.engage_speed_m_per_s = 0.001;
+  const NominalSchedule t = EstimateSchedule(CellParams{}, slow);
+  EXPECT_DOUBLE_EQ(t.unscrew_start_s, 2.0 + 15.0 / 900.0 / 0.001);
+}
+
+TEST(Timeline, TriggersInWords) {
+  const CellParams cell;
+  const NominalSchedule s = EstimateSchedule(cell, TaskParams{});
+  Trigger time;
+  time.time_s = 0.0;
+  EXPECT_EQ(DescribeTrigger(time, s, cell), "at t = 0 s");
+  Trigger phase;
+  phase.kind = Trigger::Kind::kPhase;
+  phase.phase = TaskPhase::kInteraction;
+  phase.delay_s = 2.0;
+  // 0.5 + 5.556 + 15.3125 + 1 + 2 = 24.37 s.
+  EXPECT_EQ(DescribeTrigger(phase, s, cell),
+            "2 s after the task enters 'interaction' (estimated t ≈ 24.4 s)");
+  phase.delay_s = 0.0;
+  phase.phase = TaskPhase::kEngage;
+  EXPECT_EQ(DescribeTrigger(phase, s, cell), "when the task enters 'engage' (estimated t ≈ 0.5 s)");
+  Trigger rise;
+  rise.kind = Trigger::Kind::kScrewRise;
+  rise.rise_m = 0.008;
+  // 6.056 + 8 mm / 1.6 mm/s = 11.06 s.
+  EXPECT_EQ(DescribeTrigger(rise, s, cell),
+            "when the screw has risen 8 mm (estimated t ≈ 11.1 s)");
+}
+
+TEST(Timeline, MentionsEveryFaultTriggerAndParameter) {
+  const Scenario scenario = test::Parse(test::ValidCase().dump());
+  const std::string text = DescribeTimeline(scenario, CellParams{}, TaskParams{});
+  SCOPED_TRACE(text);
+  EXPECT_TRUE(Contains(text, "case all_faults (x.json)"));
+  EXPECT_TRUE(Contains(text, "duration: 40 s"));
+  EXPECT_TRUE(Contains(text, "estimated from the parameters; engage estimated for a 900 N/m controller"));
+  for (const char* phase : {"hold", "engage", "unscrew", "release", "interaction"}) {
+    EXPECT_TRUE(Contains(text, std::string("\n  ") + phase + " ")) << phase;
+  }
+  EXPECT_TRUE(Contains(text, "1. broken_shaft (/faults/0): at t = 0 s"));
+  EXPECT_TRUE(Contains(text, "length_deficit_mm = 10 mm\n"));
+  EXPECT_TRUE(Contains(text, "2. stripped_head (/faults/1): when the screw has risen 8 mm (estimated t ≈ 11.1 s)"));
+  EXPECT_TRUE(Contains(text, "cam_out_force_n = 10 N (default)"));
+  EXPECT_TRUE(Contains(text, "3. bit_slip (/faults/2): when the screw has risen 12 mm (estimated t ≈ 13.6 s)"));
+  EXPECT_TRUE(Contains(text, "force_n = 15 N (default)"));
+  EXPECT_TRUE(Contains(text, "4. human_push (/faults/3): 2 s after the task enters 'interaction' (estimated t ≈ 24.4 s)"));
+  EXPECT_TRUE(Contains(text, "direction = [0, 0.6, 0.8] (base frame, normalised) (default)"));
+  EXPECT_TRUE(Contains(text, "force_limit_n = 60 N (default)"));
+  EXPECT_TRUE(Contains(text, "human -> 22"));
+}
+
+TEST(Timeline, ShippedCasesAndEmptyCase) {
+  for (const auto& file : DefaultCaseFiles()) {
+    const Scenario s = LoadScenario(file, BuiltinFaults(), CellParams{}, TaskParams{});
+    const std::string text = DescribeTimeline(s, CellParams{}, TaskParams{});
+    EXPECT_TRUE(Contains(text, "case " + s.name)) << text;
+    for (const FaultSpec& f : s.faults) EXPECT_TRUE(Contains(text, f.type + " (" + f.pointer + ")")) << text;
+    if (s.faults.empty()) {
+      EXPECT_TRUE(Contains(text, "faults: none")) << text;
+    }
+  }
+}
+
+TEST(Timeline, FlagsAFaultEstimatedAfterTheEnd) {
+  json doc = test::ValidCase();
+  doc["duration_s"] = 20;
+  doc["faults"][3]["trigger"]["delay_s"] = 2;
+  const std::string text =
+      DescribeTimeline(test::Parse(doc.dump()), CellParams{}, TaskParams{});
+  EXPECT_TRUE(Contains(text, "(estimated t ≈ 24.4 s)  [estimated after the case ends: it may never fire]"))
+      << text;
+  EXPECT_TRUE(Contains(text, "[after the case ends]")) << text;
+}
+
+}  // namespace
+}  // namespace faultbench
