@@ -29,6 +29,9 @@ FaultType BrokenShaftType() {
     p.length_deficit_mm = v.Number("length_deficit_mm");
     return std::make_unique<BrokenShaft>(trigger, p);
   };
+  t.free_rise_m = [](const ParamValues& v, const CellParams& cell) {
+    return cell.planned_length_m - v.Number("length_deficit_mm") * 1e-3;
+  };
   return t;
 }
 

@@ -29,7 +29,8 @@ double NominalSchedule::Start(TaskPhase phase) const {
   return 0.0;
 }
 
-NominalSchedule EstimateSchedule(const CellParams& cell, const TaskParams& task) {
+NominalSchedule EstimateSchedule(const CellParams& cell, const TaskParams& task,
+                                 double free_rise_m) {
   NominalSchedule s;
   s.engage_start_s = task.settle_s;
   // Pose-offset engagement: the desired pose sinks at engage_speed until the
@@ -37,8 +38,10 @@ NominalSchedule EstimateSchedule(const CellParams& cell, const TaskParams& task)
   const double offset_m = task.engage_force_n / NominalSchedule::kAssumedStiffness_n_per_m;
   s.unscrew_start_s = s.engage_start_s + offset_m / task.engage_speed_m_per_s;
   const double rise_rate_m_per_s = cell.pitch_m * cell.spindle_speed_rev_per_s;
-  s.release_start_s =
-      s.unscrew_start_s + (cell.planned_length_m - task.end_margin_m) / rise_rate_m_per_s;
+  const double stop_rise_m = cell.planned_length_m - task.end_margin_m;
+  s.release_start_s = s.unscrew_start_s + (free_rise_m < stop_rise_m
+                                               ? free_rise_m / rise_rate_m_per_s + task.loss_time_s
+                                               : stop_rise_m / rise_rate_m_per_s);
   s.interaction_start_s = s.release_start_s + task.release_hold_s;
   return s;
 }
@@ -73,7 +76,24 @@ std::string DescribeTrigger(const Trigger& trigger, const NominalSchedule& sched
 
 std::string DescribeTimeline(const Scenario& scenario, const CellParams& cell,
                              const TaskParams& task) {
-  const NominalSchedule s = EstimateSchedule(cell, task);
+  const NominalSchedule nominal = EstimateSchedule(cell, task);
+  const std::string file = scenario.source.string();
+  // Faults that free the screw early (fired before the nominal unscrewing
+  // ends) shorten the unscrew phase and move the later phases.
+  double free_rise_m = std::numeric_limits<double>::infinity();
+  std::string free_by;
+  for (const FaultSpec& f : scenario.faults) {
+    const FaultType* type = FindBuiltinFaultType(f.type);
+    if (!type || !type->free_rise_m) continue;
+    if (EstimateTriggerTime(f.trigger, nominal, cell) >= nominal.release_start_s) continue;
+    const double rise_m =
+        type->free_rise_m(ValidateParams(f.params, type->params, file + ": " + f.pointer), cell);
+    if (rise_m < free_rise_m) {
+      free_rise_m = rise_m;
+      free_by = f.type + " (" + f.pointer + ")";
+    }
+  }
+  const NominalSchedule s = EstimateSchedule(cell, task, free_rise_m);
   const double end = scenario.duration_s;
   std::string out;
   out += "case " + scenario.name + " (" + scenario.source.string() + ")\n";
@@ -87,18 +107,24 @@ std::string DescribeTimeline(const Scenario& scenario, const CellParams& cell,
            Seconds(from) + " - " + Seconds(std::min(to, end)) + " s  " + why +
            (from >= end ? "  [after the case ends]" : "") + "\n";
   };
-  row(TaskPhase::kHold, 0.0, s.engage_start_s, "settle_s = " + FormatNumber(task.settle_s) + " s");
-  row(TaskPhase::kEngage, s.engage_start_s, s.unscrew_start_s,
+  row(TaskPhase::kHold, 0.0, nominal.engage_start_s, "settle_s = " + FormatNumber(task.settle_s) + " s");
+  row(TaskPhase::kEngage, nominal.engage_start_s, nominal.unscrew_start_s,
       "until the pose offset reaches f_engage / 900 N/m = " +
           FormatNumber(task.engage_force_n / NominalSchedule::kAssumedStiffness_n_per_m * 1e3) +
           " mm at " + FormatNumber(task.engage_speed_m_per_s * 1e3) + " mm/s");
-  row(TaskPhase::kUnscrew, s.unscrew_start_s, s.release_start_s,
+  row(TaskPhase::kUnscrew, nominal.unscrew_start_s, nominal.release_start_s,
       "(planned length - end margin) / (pitch * spindle speed) = " +
           FormatNumber((cell.planned_length_m - task.end_margin_m) * 1e3) + " mm / " +
           FormatNumber(cell.pitch_m * cell.spindle_speed_rev_per_s * 1e3) + " mm/s");
-  row(TaskPhase::kRelease, s.release_start_s, s.interaction_start_s,
+  row(TaskPhase::kRelease, nominal.release_start_s, nominal.interaction_start_s,
       "release_hold_s = " + FormatNumber(task.release_hold_s) + " s");
-  row(TaskPhase::kInteraction, s.interaction_start_s, end, "until the end of the case");
+  row(TaskPhase::kInteraction, nominal.interaction_start_s, end, "until the end of the case");
+  if (s.release_start_s != nominal.release_start_s) {
+    out += "with the faults: " + free_by + " frees the screw at a rise of " +
+           FormatNumber(free_rise_m * 1e3) + " mm, so the task loses contact and releases at t ≈ " +
+           Seconds(s.release_start_s) + " s; interaction from t ≈ " +
+           Seconds(s.interaction_start_s) + " s (the estimates below use this)\n";
+  }
 
   if (scenario.faults.empty()) {
     out += "faults: none\n";
@@ -110,11 +136,14 @@ std::string DescribeTimeline(const Scenario& scenario, const CellParams& cell,
     const double t_s = EstimateTriggerTime(f.trigger, s, cell);
     out += "  " + std::to_string(i + 1) + ". " + f.type + " (" + f.pointer + "): " +
            DescribeTrigger(f.trigger, s, cell) +
-           (t_s >= end ? "  [estimated after the case ends: it may never fire]" : "") + "\n";
+           (t_s >= end ? "  [estimated after the case ends: it may never fire]" : "") +
+           (f.trigger.kind == Trigger::Kind::kScrewRise && f.trigger.rise_m >= free_rise_m
+                ? "  [the screw comes free first: it never fires]"
+                : "") +
+           "\n";
     if (const FaultType* type = FindBuiltinFaultType(f.type)) {
       out += "     " + type->summary + "\n";
-      out += DescribeParams(ValidateParams(f.params, type->params, scenario.source.string() + ": " +
-                                                                       f.pointer),
+      out += DescribeParams(ValidateParams(f.params, type->params, file + ": " + f.pointer),
                             type->params, "     ");
     } else {
       out += "     params: " + f.params.dump() + "\n";

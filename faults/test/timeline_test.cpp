@@ -68,7 +68,10 @@ TEST(Timeline, MentionsEveryFaultTriggerAndParameter) {
   EXPECT_TRUE(Contains(text, "cam_out_force_n = 10 N (default)"));
   EXPECT_TRUE(Contains(text, "3. bit_slip (/faults/2): when the screw has risen 12 mm (estimated t ≈ 13.6 s)"));
   EXPECT_TRUE(Contains(text, "force_n = 15 N (default)"));
-  EXPECT_TRUE(Contains(text, "4. human_push (/faults/3): 2 s after the task enters 'interaction' (estimated t ≈ 24.4 s)"));
+  // The broken shaft frees the screw at 15 mm: release at 0.5 + 5.556 +
+  // 15 mm / 1.6 mm/s + 0.02 s loss time = 15.45 s, interaction at 16.45 s.
+  EXPECT_TRUE(Contains(text, "with the faults: broken_shaft (/faults/0) frees the screw at a rise of 15 mm, so the task loses contact and releases at t ≈ 15.5 s; interaction from t ≈ 16.5 s"));
+  EXPECT_TRUE(Contains(text, "4. human_push (/faults/3): 2 s after the task enters 'interaction' (estimated t ≈ 18.5 s)"));
   EXPECT_TRUE(Contains(text, "direction = [0, 0.6, 0.8] (base frame, normalised) (default)"));
   EXPECT_TRUE(Contains(text, "force_limit_n = 60 N (default)"));
   EXPECT_TRUE(Contains(text, "human -> 22"));
@@ -88,13 +91,30 @@ TEST(Timeline, ShippedCasesAndEmptyCase) {
 
 TEST(Timeline, FlagsAFaultEstimatedAfterTheEnd) {
   json doc = test::ValidCase();
+  doc["faults"].erase(0);  // no broken shaft: the nominal schedule holds
   doc["duration_s"] = 20;
-  doc["faults"][3]["trigger"]["delay_s"] = 2;
+  doc["faults"][2]["trigger"]["delay_s"] = 2;  // the human push
   const std::string text =
       DescribeTimeline(test::Parse(doc.dump()), CellParams{}, TaskParams{});
   EXPECT_TRUE(Contains(text, "(estimated t ≈ 24.4 s)  [estimated after the case ends: it may never fire]"))
       << text;
   EXPECT_TRUE(Contains(text, "[after the case ends]")) << text;
+}
+
+TEST(Timeline, BrokenShaftMovesTheLaterPhasesAndFlagsUnreachableRises) {
+  json doc = test::ValidCase();
+  doc["faults"][1]["trigger"]["screw_rise_mm"] = 16;  // above the 15 mm free rise
+  const std::string text = DescribeTimeline(test::Parse(doc.dump()), CellParams{}, TaskParams{});
+  EXPECT_TRUE(Contains(text, "when the screw has risen 16 mm (estimated t ≈ 16.1 s)  [the screw comes free first: it never fires]")) << text;
+  EXPECT_FALSE(Contains(text, "12 mm (estimated t ≈ 13.6 s)  [the screw")) << text;
+  // A broken shaft that fires only after the nominal unscrewing has no effect.
+  doc = test::ValidCase();
+  doc["faults"][0]["trigger"] = {{"phase", "interaction"}};
+  const std::string late = DescribeTimeline(test::Parse(doc.dump()), CellParams{}, TaskParams{});
+  EXPECT_FALSE(Contains(late, "with the faults")) << late;
+  EXPECT_TRUE(Contains(late, "(estimated t ≈ 24.4 s)")) << late;
+  const NominalSchedule s = EstimateSchedule(CellParams{}, TaskParams{}, 0.015);
+  EXPECT_DOUBLE_EQ(s.release_start_s, 0.5 + 15.0 / 900.0 / 0.003 + 0.015 / 0.0016 + 0.02);
 }
 
 }  // namespace

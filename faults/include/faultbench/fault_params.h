@@ -3,6 +3,7 @@
 // data, and ValidateParams checks a case file's "params" object against it.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 
 #include "faultbench/json_fields.h"
 #include "faultbench/scenario.h"
+#include "faultbench/unscrewing_cell.h"
 
 namespace faultbench {
 
@@ -67,6 +69,10 @@ struct FaultType {
   std::string summary;
   std::vector<ParamSpec> params;
   FaultRegistry::Factory factory;
+  /// Optional, for the timeline's estimate only: the screw rise at which the
+  /// screw comes free once this fault has fired (broken_shaft: planned
+  /// length − deficit), m. Empty for faults that do not change it.
+  std::function<double(const ParamValues&, const CellParams&)> free_rise_m;
 };
 
 /// "length_deficit_mm = 10 mm" lines for the effective values (defaults

@@ -3,6 +3,7 @@
 // its trigger in words and its parameters with units.
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -17,15 +18,19 @@ struct NominalSchedule {
   /// Stiffness the engage estimate assumes (the pose offset that gives
   /// f_engage is f_engage / this), N/m.
   static constexpr double kAssumedStiffness_n_per_m = 900.0;
-  double engage_start_s = 0.0;     ///< settle_s
-  double unscrew_start_s = 0.0;    ///< + f_engage / 900 N/m / engage speed
-  double release_start_s = 0.0;    ///< + (planned − end margin) / (pitch · spindle speed)
-  double interaction_start_s = 0.0;///< + release_hold_s
+  double engage_start_s = 0.0;      ///< settle_s
+  double unscrew_start_s = 0.0;     ///< + f_engage / 900 N/m / engage speed
+  double release_start_s = 0.0;     ///< + (planned − end margin) / (pitch · spindle speed)
+  double interaction_start_s = 0.0;  ///< + release_hold_s
   /// Start time of a phase.
   double Start(TaskPhase phase) const;
 };
 
-NominalSchedule EstimateSchedule(const CellParams& cell, const TaskParams& task);
+/// `free_rise_m`: rise at which the screw comes free (a broken shaft); when
+/// it is below the rise at which the task stops the drill, the unscrew phase
+/// ends there plus the task's contact-loss time loss_time_s.
+NominalSchedule EstimateSchedule(const CellParams& cell, const TaskParams& task,
+                                 double free_rise_m = std::numeric_limits<double>::infinity());
 
 /// Estimated time a trigger holds in a fault-free run, s (for a screw rise:
 /// unscrew start + rise / (pitch · spindle speed)).
@@ -38,8 +43,9 @@ double EstimateTriggerTime(const Trigger& trigger, const NominalSchedule& schedu
 std::string DescribeTrigger(const Trigger& trigger, const NominalSchedule& schedule,
                             const CellParams& cell);
 
-/// Multi-line text: case name, description, duration, nominal schedule,
-/// faults (trigger, parameters with units), body-region assignments and
+/// Multi-line text: case name, description, duration, nominal schedule
+/// (and how the faults change it, for faults whose FaultType has
+/// free_rise_m), faults (trigger, parameters with units), body-region assignments and
 /// controller overrides. Fault types that are not built in are listed with
 /// their raw parameters.
 std::string DescribeTimeline(const Scenario& scenario, const CellParams& cell,
