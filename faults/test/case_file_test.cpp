@@ -192,6 +192,28 @@ TEST(CaseFile, WrongTypes) {
             "x.json: /faults/3/trigger/phase = 4: must be one of hold, engage, unscrew, release, "
             "interaction");
   doc = ValidCase();
+  doc["faults"][0]["trigger"]["time_s"] = "0";
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/0/trigger/time_s = \"0\": must be a number in [0, 40) (s)");
+  doc = ValidCase();
+  doc["faults"][1]["trigger"]["screw_rise_mm"] = nullptr;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/1/trigger/screw_rise_mm = null: must be a number in (0, 24.5) (mm)");
+  doc = ValidCase();
+  doc["faults"][3]["trigger"]["delay_s"] = false;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/3/trigger/delay_s = false: must be a number in [0, 40) (s)");
+  doc = ValidCase();
+  doc["faults"][0]["type"] = 1;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/0/type = 1: must be a string (fault type, one of broken_shaft, "
+            "stripped_head, bit_slip, human_push)");
+  doc = ValidCase();
+  doc["body_regions"] = 22;
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /body_regions = 22: must be an object (contact channel -> ISO/TS 15066 body "
+            "area number)");
+  doc = ValidCase();
   doc["faults"][1]["trigger"] = json::array();
   EXPECT_EQ(LoadError(doc),
             "x.json: /faults/1/trigger = []: must be an object with exactly one of "
