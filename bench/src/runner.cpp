@@ -53,6 +53,10 @@ double Norm3(const Trace& t, size_t row, size_t x) {
 
 // Peak of the true plate/bench force and of |f_ext| from the first tick at
 // or after `from` that touches plate or bench, up to (not including) `until`.
+// Both are 0 when the tool does not touch plate or bench in the window: the
+// event (loss, release) happened and nothing was hit. The estimate's window
+// also starts at the touch, so the decaying estimate of the force before the
+// loss is not counted as an impact.
 void ImpactPeaks(const Trace& t, size_t from, size_t until, std::optional<double>* force,
                  std::optional<double>* estimate) {
   const size_t plate = t.ColumnIndex("f_plate_peak"), bench = t.ColumnIndex("f_bench_peak");
@@ -60,6 +64,8 @@ void ImpactPeaks(const Trace& t, size_t from, size_t until, std::optional<double
   constexpr double kTouch_n = 0.1;
   size_t start = from;
   while (start < until && std::max(t.at(start, plate), t.at(start, bench)) < kTouch_n) ++start;
+  *force = 0.0;
+  *estimate = 0.0;
   if (start >= until) return;
   double peak = 0.0, peak_estimate = 0.0;
   for (size_t r = start; r < until; ++r) {

@@ -1,5 +1,7 @@
 #include "faultbench/unscrew_task.h"
 
+#include <algorithm>
+
 namespace faultbench {
 
 UnscrewTask::UnscrewTask(const UnscrewingCell& cell, const TaskParams& params,
@@ -75,7 +77,10 @@ Reference UnscrewTask::Next(const RobotState& state, const RobotModel& model) {
   ref.phase = phase_;
   ref.drill_on = drill_on_;
   ref.force_control = force_loop && phase_ != TaskPhase::kHold;
-  ref.O_F_d(2) = -params_.engage_force_n;
+  if (ref.force_control) {
+    const double ramp = params_.engage_force_rate_n_per_s * (t - *events_.engage_start_s);
+    ref.O_F_d(2) = -std::min(params_.engage_force_n, ramp);
+  }
   return ref;
 }
 

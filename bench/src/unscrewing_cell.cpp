@@ -1,5 +1,6 @@
 #include "faultbench/unscrewing_cell.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "faultbench/error.h"
@@ -63,19 +64,30 @@ class HumanHand final : public ToolForceModel {
     last_time_s_ = time_s;
     double hand_speed = 0.0;
     switch (phase_) {
-      case kStarting:  // the palm appears 5 mm short of the housing
-        palm_s_ = housing_s - params_.housing_radius_m - 0.005;
+      case kStarting:  // the palm is laid on the housing, then pushes
+        palm_s_ = housing_s - params_.housing_radius_m;
         start_s_ = housing_s;
+        push_start_s_ = time_s;
         phase_ = kPushing;
         break;
-      case kPushing:
-        hand_speed = push_.speed_m_per_s;
+      case kPushing: {
+        // A person lays the hand on and speeds up over kRampUp_s; near the
+        // force limit the hand slows down (proportionally over the last
+        // 20 % of the limit) instead of hitting it at full speed.
+        constexpr double kRampUp_s = 0.25;
+        const double ramp = std::min(1.0, (time_s - push_start_s_) / kRampUp_s);
+        const double room =
+            std::clamp((push_.force_limit_n - force_n_) / (0.2 * push_.force_limit_n), 0.0, 1.0);
+        hand_speed = push_.speed_m_per_s * ramp * room;
         palm_s_ += hand_speed * dt;
-        if (housing_s - start_s_ >= push_.max_displacement_m || force_n_ >= push_.force_limit_n) {
+        const bool far_enough = housing_s - start_s_ >= push_.max_displacement_m;
+        const bool at_limit = force_n_ >= 0.99 * push_.force_limit_n;
+        if (far_enough || at_limit) {
           phase_ = kHolding;
           hold_until_s_ = time_s + push_.hold_s;
         }
         break;
+      }
       case kHolding:
         if (time_s >= hold_until_s_) phase_ = kReleasing;
         break;
@@ -107,6 +119,7 @@ class HumanHand final : public ToolForceModel {
   HandPush push_;
   int phase_ = kIdle;
   double palm_s_ = 0.0, start_s_ = 0.0, hold_until_s_ = 0.0, force_n_ = 0.0;
+  double push_start_s_ = 0.0;
   double last_time_s_ = -1.0;
 };
 

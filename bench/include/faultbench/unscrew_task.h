@@ -25,8 +25,12 @@ struct TaskParams {
   double settle_s = 0.5;
   /// f_engage (Table I), N: sensed axial force that starts the drill.
   double engage_force_n = 15.0;
-  /// Speed at which the desired pose moves into the head while engaging, m/s.
+  /// Speed at which the desired pose moves into the head while engaging, m/s
+  /// (pose-offset strategy).
   double engage_speed_m_per_s = 0.003;
+  /// Rate at which the desired force ramps up to f_engage, N/s (force-loop
+  /// strategy; a step would exceed the Panda's torque-rate limit).
+  double engage_force_rate_n_per_s = 5.0;
   /// While unscrewing, the desired pose rises with the expected screw rise
   /// plus gain·(f_sensed − f_engage): m per N·s (pose-offset strategy only).
   double force_feedback_gain_m_per_n_s = 0.0005;

@@ -70,7 +70,9 @@ struct ScrewState {
   double axial_force_n = 0.0;
 };
 
-/// A push of the human hand on the drill housing.
+/// A push of the human hand on the drill housing. The palm is laid on the
+/// housing, speeds up to `speed_m_per_s` over 0.25 s, slows down over the
+/// last 20 % of the force limit, holds, and withdraws.
 struct HandPush {
   /// Unit direction of the push in the base frame.
   Eigen::Vector3d direction = Eigen::Vector3d(0.0, 0.0, 1.0);
