@@ -13,6 +13,8 @@ faultbench_add_test(hybrid_force_impedance_test SOURCES hybrid_force_impedance_t
                     LIBS ${FB_CTL_TEST_LIBS})
 faultbench_add_test(controller_registry_test SOURCES controller_registry_test.cpp
                     LIBS ${FB_CTL_TEST_LIBS})
+faultbench_add_test(torque_rate_saturation_test SOURCES torque_rate_saturation_test.cpp
+                    LIBS ${FB_CTL_TEST_LIBS})
 
 # Broken plugins for the loader's error paths: one C99 source, four builds.
 set(FB_TEST_PLUGINS missing_symbol 1 wrong_abi 2 create_fails 3 nan_torque 4)

@@ -13,7 +13,8 @@ namespace {
 
 TEST(CartesianImpedance, TelemetryNames) {
   EXPECT_EQ(CartesianImpedance().TelemetryNames(),
-            (std::vector<std::string>{"u_spring_j", "t_kinetic_j", "e_total_j"}));
+            (std::vector<std::string>{"u_spring_j", "t_kinetic_j", "e_total_j",
+                                      "torque_rate_saturated"}));
 }
 
 TEST(CartesianImpedance, TorqueIsJacobianTransposeTimesWrenchMinusDamping) {
@@ -30,8 +31,12 @@ TEST(CartesianImpedance, TorqueIsJacobianTransposeTimesWrenchMinusDamping) {
   model.O_T_EE = state.O_T_EE;
   for (int i = 0; i < 7; ++i) state.dq(i) = 0.1 * (i + 1);
 
-  CartesianImpedance c;
+  // The law itself: the last stage (torque-rate saturation) made inactive.
+  CartesianImpedanceParams params;
+  params.torque_rate_limit_n_m_per_s = 1e9;
+  CartesianImpedance c(params);
   const Command cmd = c.Update(state, model, reference, 0.001);
+  EXPECT_EQ(cmd.telemetry[3], 0.0);  // torque_rate_saturated
   const SpringEvaluation spring =
       SpatialSpring(900.0 * Eigen::Matrix3d::Identity(), 40.0 * Eigen::Matrix3d::Identity(),
                     Eigen::Matrix3d::Zero())

@@ -40,8 +40,11 @@ TEST(ControllerRegistry, ParametersReachTheController) {
   model.O_J_EE = test::SelectionJacobian();
   Reference reference;
   state.O_T_EE = test::Translated(reference.O_T_d, {0.01, 0.0, 0.0});
+  // The rate stage made inactive, so that τ_0 is the law's −500·0.01 exactly.
   const auto c = MakeController("cartesian_impedance",
-                                nlohmann::json{{"stiffness_translational_n_per_m", 500}}, "t");
+                                nlohmann::json{{"stiffness_translational_n_per_m", 500},
+                                               {"torque_rate_limit_n_m_per_s", 1e9}},
+                                "t");
   EXPECT_NEAR(c->Update(state, model, reference, 0.001).tau_nm(0), -5.0, 1e-12);
 }
 

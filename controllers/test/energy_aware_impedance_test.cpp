@@ -16,16 +16,26 @@ using test::Translated;
 // Telemetry indices, checked against TelemetryNames() below.
 enum Tm {
   kU = 0, kT, kETotal, kETank, kPTask, kFlow, kLambda, kBeta, kGamma, kPMotion,
-  kPMotionScaled, kK, kJ
+  kPMotionScaled, kK, kJ, kRateSaturated
 };
+
+// Parameters for checking the control law itself (eq. 2-18) exactly: the
+// last stage, torque-rate saturation, is made inactive (1e9 N·m/s, the top
+// of its range). The stage has its own tests (torque_rate_saturation_test).
+EnergyAwareImpedanceParams LawParams() {
+  EnergyAwareImpedanceParams p;
+  p.torque_rate_limit_n_m_per_s = 1e9;
+  return p;
+}
 
 TEST(EnergyAwareImpedance, TelemetryNamesCarryUnits) {
   const std::vector<std::string> expected = {
       "u_spring_j",       "t_kinetic_j",       "e_total_j",      "e_tank_j",
       "p_task_w",         "tank_flow_w",       "energy_scaling", "damping_scaling",
       "power_scaling",    "p_motion_w",        "p_motion_scaled_w",
-      "tank_draw_switch", "tank_fill_switch"};
+      "tank_draw_switch", "tank_fill_switch", "torque_rate_saturated"};
   EXPECT_EQ(EnergyAwareImpedance().TelemetryNames(), expected);
+  EXPECT_EQ(expected.size(), static_cast<std::size_t>(kRateSaturated) + 1);
 }
 
 TEST(EnergyAwareImpedance, EnergyScalingEquation) {
@@ -76,7 +86,7 @@ Vector7 Joints06(double v) {
 TEST(EnergyAwareImpedance, BelowEnergyBoundIsTheStandardSpring) {
   Fixture f;
   f.SetOffset({0.01, 0.0, 0.0});  // U = ½·900·1e-4 = 0.045 J
-  EnergyAwareImpedance c;
+  EnergyAwareImpedance c(LawParams());
   const Command cmd = c.Update(f.state, f.model, f.reference, 0.001);
   EXPECT_LT((cmd.tau_nm - Joints06(-9.0)).norm(), 1e-12);
   EXPECT_EQ(cmd.telemetry[kLambda], 1.0);
@@ -90,7 +100,7 @@ TEST(EnergyAwareImpedance, AboveEnergyBoundScalesTheSpring) {
   Fixture f;
   f.SetOffset({0.1, 0.0, 0.0});  // U = 4.5 J
   f.state.dq(1) = std::sqrt(0.2);  // T = ½·2·0.2 = 0.2 J, ẋ ⟂ w so P_task = 0
-  EnergyAwareImpedance c;
+  EnergyAwareImpedance c(LawParams());
   const Command cmd = c.Update(f.state, f.model, f.reference, 0.001);
   const double lambda = (0.7 - 0.2) / 4.5;
   EXPECT_NEAR(cmd.telemetry[kLambda], lambda, 1e-12);
@@ -105,7 +115,7 @@ TEST(EnergyAwareImpedance, PowerScalingLimitsInjectionToTheTankLimit) {
   Fixture f;
   f.SetOffset({0.01, 0.0, 0.0});   // w = −9 N along x
   f.state.dq(0) = -0.5;            // towards equilibrium: spring power 4.5 W, T = 0.25 J
-  EnergyAwareImpedance c;
+  EnergyAwareImpedance c(LawParams());
   const Command cmd = c.Update(f.state, f.model, f.reference, 0.001);
   const double gamma = 0.175 / 4.5;  // eq. (13)
   EXPECT_NEAR(cmd.telemetry[kPTask], -4.5, 1e-12);
@@ -127,7 +137,7 @@ TEST(EnergyAwareImpedance, DampingInjectionAbovePowerBound) {
   Fixture f;
   f.SetOffset({0.01, 0.0, 0.0});
   f.state.dq(0) = -0.5;  // spring power 4.5 W, damping power 5·0.25 = 1.25 W
-  EnergyAwareImpedanceParams p;
+  EnergyAwareImpedanceParams p = LawParams();
   p.tank.power_min_w = -100.0;  // γ = 1, so that β is what limits the power
   EnergyAwareImpedance c(p);
   const Command cmd = c.Update(f.state, f.model, f.reference, 0.001);
@@ -144,7 +154,7 @@ TEST(EnergyAwareImpedance, DampingInjectionAbovePowerBound) {
 
 TEST(EnergyAwareImpedance, EnergyScalingHeldWhileTankEmpty) {
   Fixture f;
-  EnergyAwareImpedanceParams p;
+  EnergyAwareImpedanceParams p = LawParams();
   p.tank.energy_initial_j = p.tank.energy_min_j;  // empty tank: k = 0 while P_task <= 0
   EnergyAwareImpedance c(p);
   f.SetOffset({0.1, 0.0, 0.0});  // λ = 0.7/4.5
@@ -250,8 +260,11 @@ TEST(EnergyAwareImpedance, LargeDisplacementRespectsEnergyAndPowerBounds) {
 TEST(EnergyAwareImpedance, RandomInputsKeepEveryInvariant) {
   // Arbitrary state sequences (not a trajectory): finite torques, λ in [0, 1],
   // β >= 1, γ in [0, 1], tank in bounds, τᵀq̇ <= P̄, E_total <= max(Ē, T).
+  // These are invariants of the law, eq. (18): the rate stage is made
+  // inactive. With it (defaults), τᵀq̇ <= P̄ does not hold on every tick of
+  // such jumps (the clipped torque is not the β-scaled one); see README.
   std::mt19937_64 rng(test::TestSeed() + 7);
-  EnergyAwareImpedance c;
+  EnergyAwareImpedance c(LawParams());
   Fixture f;
   const std::uint64_t count = test::TestCount(5000);
   double work_j = 0.0;

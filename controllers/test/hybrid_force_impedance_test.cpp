@@ -10,16 +10,27 @@ namespace faultbench {
 namespace {
 
 enum Tm {
-  kU = 0, kT, kETotal, kETank, kPTask, kFlow, kGamma, kK, kJ, kFd, kFm, kFe, kFi, kFcmd
+  kU = 0, kT, kETotal, kETank, kPTask, kFlow, kGamma, kK, kJ, kFd, kFm, kFe, kFi, kFcmd,
+  kRateSaturated
 };
+
+// Parameters for checking the control law itself exactly: the last stage,
+// torque-rate saturation, is made inactive (1e9 N·m/s, the top of its
+// range). The stage has its own tests (torque_rate_saturation_test).
+HybridForceImpedanceParams LawParams() {
+  HybridForceImpedanceParams p;
+  p.torque_rate_limit_n_m_per_s = 1e9;
+  return p;
+}
 
 TEST(HybridForceImpedance, TelemetryNames) {
   const std::vector<std::string> expected = {
       "u_spring_j",    "t_kinetic_j",      "e_total_j",        "e_tank_j",
       "p_task_w",      "tank_flow_w",      "power_scaling",    "tank_draw_switch",
       "tank_fill_switch", "f_desired_n",   "f_measured_n",     "f_error_n",
-      "f_integral_n",  "f_command_n"};
+      "f_integral_n",  "f_command_n",   "torque_rate_saturated"};
   EXPECT_EQ(HybridForceImpedance().TelemetryNames(), expected);
+  EXPECT_EQ(expected.size(), static_cast<std::size_t>(kRateSaturated) + 1);
 }
 
 // Bit pointing down: tool z = −base z (rotation of π about base x).
@@ -50,7 +61,7 @@ TEST(HybridForceImpedance, AppliedForceSign) {
 TEST(HybridForceImpedance, ForceLoopHandComputed) {
   Fixture f;
   f.state.O_F_ext << 0.0, 0.0, 10.0, 0.0, 0.0, 0.0;  // robot applies 10 N
-  HybridForceImpedance c;
+  HybridForceImpedance c(LawParams());
   c.Reset(f.state, f.model);  // filter starts at the measured 10 N
   const Command cmd = c.Update(f.state, f.model, f.reference, 0.001);
   // e = 15 − 10 = 5; I = 5·5·0.001; f_cmd = 15 + 0.2·5 + I.
@@ -69,7 +80,7 @@ TEST(HybridForceImpedance, ForceLoopHandComputed) {
 
 TEST(HybridForceImpedance, TankLimitsForceLoopPowerAfterContactLoss) {
   Fixture f;  // free space, falling at 0.1 m/s
-  HybridForceImpedance c;
+  HybridForceImpedance c(LawParams());
   c.Reset(f.state, f.model);
   f.state.dq(2) = -0.1;
   const Command cmd = c.Update(f.state, f.model, f.reference, 0.001);
@@ -88,7 +99,7 @@ TEST(HybridForceImpedance, TankLimitsForceLoopPowerAfterContactLoss) {
 
 TEST(HybridForceImpedance, IntegralIsBoundedAndResetWhenForceControlEnds) {
   Fixture f;  // at rest in free space: γ = 1, persistent error 15 N
-  HybridForceImpedance c;
+  HybridForceImpedance c(LawParams());
   c.Reset(f.state, f.model);
   Command cmd;
   for (int i = 0; i < 1000; ++i) cmd = c.Update(f.state, f.model, f.reference, 0.001);
@@ -105,7 +116,7 @@ TEST(HybridForceImpedance, ImpedancePartUsesTableIStiffness) {
   Fixture f;
   f.reference.force_control = false;
   f.state.O_T_EE = test::Translated(f.reference.O_T_d, {0.02, 0.0, 0.0});
-  HybridForceImpedance c;
+  HybridForceImpedance c(LawParams());
   const Command cmd = c.Update(f.state, f.model, f.reference, 0.001);
   Vector7 expected = Vector7::Zero();
   expected(0) = -2.0;  // 100 N/m · 2 cm, through joints 0 and 6
