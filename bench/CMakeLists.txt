@@ -5,6 +5,7 @@ add_library(faultbench_core
   src/demo.cpp
   src/error.cpp
   src/fault.cpp
+  src/format.cpp
   src/kdl_model.cpp
   src/physics_world.cpp
   src/reference.cpp

@@ -5,6 +5,7 @@
 add_library(faultbench_controllers
   src/param_schema.cpp
   src/spatial_spring.cpp
+  src/torque_rate_saturation.cpp
   src/energy_tank.cpp
   src/controller_fault.cpp
   src/controller_params.cpp

@@ -8,6 +8,7 @@ namespace faultbench {
 ParamSchema CartesianImpedanceParams::Schema() {
   std::vector<ParamSpec> specs = detail::StiffnessSpecs(900.0, 40.0);
   specs.push_back(detail::DampingSpec(0.0));
+  specs.push_back(detail::TorqueRateSpec());
   return ParamSchema(std::move(specs));
 }
 
@@ -20,6 +21,7 @@ CartesianImpedanceParams CartesianImpedanceParams::FromJson(const nlohmann::json
   p.stiffness_rotational_n_m_per_rad = v.Get("stiffness_rotational_n_m_per_rad");
   p.stiffness_coupling_n_per_rad = v.Get("stiffness_coupling_n_per_rad");
   p.joint_damping_n_m_s_per_rad = v.Get("joint_damping_n_m_s_per_rad");
+  p.torque_rate_limit_n_m_per_s = v.Get("torque_rate_limit_n_m_per_s");
   return p;
 }
 
@@ -33,13 +35,15 @@ SpatialSpring MakeSpring(const CartesianImpedanceParams& p) {
 }  // namespace
 
 CartesianImpedance::CartesianImpedance(const CartesianImpedanceParams& params)
-    : params_(params), spring_(MakeSpring(params)) {}
+    : params_(params), spring_(MakeSpring(params)),
+      rate_limit_(params.torque_rate_limit_n_m_per_s) {}
 
 std::vector<std::string> CartesianImpedance::TelemetryNames() const {
-  return {"u_spring_j", "t_kinetic_j", "e_total_j"};
+  return {"u_spring_j", "t_kinetic_j", "e_total_j", "torque_rate_saturated"};
 }
 
-void CartesianImpedance::Reset(const RobotState& /*state*/, const RobotModel& /*model*/) {}
+void CartesianImpedance::Reset(const RobotState& /*state*/, const RobotModel& /*model*/) {
+  rate_limit_.Reset();}
 
 Command CartesianImpedance::Update(const RobotState& state, const RobotModel& model,
                                    const Reference& reference, double dt_s) {
@@ -49,8 +53,11 @@ Command CartesianImpedance::Update(const RobotState& state, const RobotModel& mo
   command.tau_nm = model.O_J_EE.transpose() * spring.O_w_K -
                    params_.joint_damping_n_m_s_per_rad * state.dq;
   CheckFiniteTorque(kName, command.tau_nm, state.time_s);
+  // Last stage: the command's rate stays under the robot's reflex.
+  command.tau_nm = rate_limit_.Apply(command.tau_nm, dt_s);
   const double kinetic_j = detail::KineticEnergy(model.mass, state.dq);
-  command.telemetry = {spring.potential_j, kinetic_j, kinetic_j + spring.potential_j};
+  command.telemetry = {spring.potential_j, kinetic_j, kinetic_j + spring.potential_j,
+                       rate_limit_.saturated() ? 1.0 : 0.0};
   CheckFiniteTelemetry(*this, command.telemetry, state.time_s);
   return command;
 }

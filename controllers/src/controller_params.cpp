@@ -21,6 +21,11 @@ ParamSpec DampingSpec(double min_value) {
           "joint damping B_init = b·I_7 (eq. 7)"};
 }
 
+ParamSpec TorqueRateSpec() {
+  return {"torque_rate_limit_n_m_per_s", 999.0, 1.0, 1e9, "N·m/s",
+          "rate to which the command is saturated (franka_ros saturateTorqueRate)"};
+}
+
 std::vector<ParamSpec> TankSpecs() {
   return {
       {"tank_energy_max_j", 5.0, 0.0, 1000.0, "J", "upper tank bound Ē_tank (eq. 12)"},

@@ -19,6 +19,10 @@ std::vector<ParamSpec> StiffnessSpecs(double translational_default,
                                       double rotational_default);
 /// joint_damping_n_m_s_per_rad (B_init = b·I₇) with the given lower bound.
 ParamSpec DampingSpec(double min_value);
+/// torque_rate_limit_n_m_per_s: the rate the last stage saturates the
+/// command to (TorqueRateSaturation); default 999 N·m/s, 0.1 % under the
+/// Panda's 1000 N·m/s reflex so that rounding cannot reach it.
+ParamSpec TorqueRateSpec();
 /// tank_energy_max_j, tank_energy_min_j, tank_energy_initial_j, tank_power_min_w.
 std::vector<ParamSpec> TankSpecs();
 

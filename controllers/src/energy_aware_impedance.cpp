@@ -12,6 +12,7 @@ ParamSchema EnergyAwareImpedanceParams::Schema() {
   std::vector<ParamSpec> specs = detail::StiffnessSpecs(900.0, 40.0);
   // B_init must be > 0: eq. (17) divides by q̇ᵀ B_init q̇.
   specs.push_back(detail::DampingSpec(0.01));
+  specs.push_back(detail::TorqueRateSpec());
   specs.push_back({"energy_limit_j", 0.7, 0.001, 100.0, "J",
                    "energy bound Ē_total (eq. 4, 14)"});
   specs.push_back({"motion_power_limit_w", 0.5, 0.0, 1000.0, "W",
@@ -29,6 +30,7 @@ EnergyAwareImpedanceParams EnergyAwareImpedanceParams::FromJson(const nlohmann::
   p.stiffness_rotational_n_m_per_rad = v.Get("stiffness_rotational_n_m_per_rad");
   p.stiffness_coupling_n_per_rad = v.Get("stiffness_coupling_n_per_rad");
   p.joint_damping_n_m_s_per_rad = v.Get("joint_damping_n_m_s_per_rad");
+  p.torque_rate_limit_n_m_per_s = v.Get("torque_rate_limit_n_m_per_s");
   p.energy_limit_j = v.Get("energy_limit_j");
   p.motion_power_limit_w = v.Get("motion_power_limit_w");
   p.tank = detail::TankFromValues(v, source);
@@ -67,16 +69,18 @@ SpatialSpring MakeSpring(const EnergyAwareImpedanceParams& p) {
 }  // namespace
 
 EnergyAwareImpedance::EnergyAwareImpedance(const EnergyAwareImpedanceParams& params)
-    : params_(params), spring_(MakeSpring(params)), tank_(params.tank) {}
+    : params_(params), spring_(MakeSpring(params)),
+      rate_limit_(params.torque_rate_limit_n_m_per_s), tank_(params.tank) {}
 
 std::vector<std::string> EnergyAwareImpedance::TelemetryNames() const {
   return {"u_spring_j",       "t_kinetic_j",       "e_total_j",      "e_tank_j",
           "p_task_w",         "tank_flow_w",       "energy_scaling", "damping_scaling",
           "power_scaling",    "p_motion_w",        "p_motion_scaled_w",
-          "tank_draw_switch", "tank_fill_switch"};
+          "tank_draw_switch", "tank_fill_switch", "torque_rate_saturated"};
 }
 
 void EnergyAwareImpedance::Reset(const RobotState& /*state*/, const RobotModel& /*model*/) {
+  rate_limit_.Reset();
   tank_.Reset();
   previous_energy_scaling_ = 1.0;
 }
@@ -121,9 +125,11 @@ Command EnergyAwareImpedance::Update(const RobotState& state, const RobotModel& 
   Command command;
   command.tau_nm = tau_spring - (beta * b) * dq;  // eq. (18)
   CheckFiniteTorque(kName, command.tau_nm, state.time_s);
+  // Last stage: the command's rate stays under the robot's reflex.
+  command.tau_nm = rate_limit_.Apply(command.tau_nm, dt_s);
   previous_energy_scaling_ = lambda;
 
-  command.telemetry.reserve(13);
+  command.telemetry.reserve(14);
   command.telemetry.push_back(potential_j);
   command.telemetry.push_back(kinetic_j);
   command.telemetry.push_back(kinetic_j + potential_j);
@@ -137,6 +143,7 @@ Command EnergyAwareImpedance::Update(const RobotState& state, const RobotModel& 
   command.telemetry.push_back(command.tau_nm.dot(dq));
   command.telemetry.push_back(tank.draw_switch);
   command.telemetry.push_back(tank.fill_switch);
+  command.telemetry.push_back(rate_limit_.saturated() ? 1.0 : 0.0);
   CheckFiniteTelemetry(*this, command.telemetry, state.time_s);
   return command;
 }

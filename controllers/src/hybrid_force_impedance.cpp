@@ -11,6 +11,7 @@ namespace faultbench {
 ParamSchema HybridForceImpedanceParams::Schema() {
   std::vector<ParamSpec> specs = detail::StiffnessSpecs(100.0, 10.0);
   specs.push_back(detail::DampingSpec(0.0));
+  specs.push_back(detail::TorqueRateSpec());
   specs.push_back({"force_p_gain", 0.2, 0.0, 10.0, "1", "force-loop proportional gain k_p"});
   specs.push_back({"force_i_gain_per_s", 5.0, 0.0, 1000.0, "1/s", "force-loop integral gain k_i"});
   specs.push_back({"force_integral_limit_n", 10.0, 0.0, 1000.0, "N",
@@ -30,6 +31,7 @@ HybridForceImpedanceParams HybridForceImpedanceParams::FromJson(const nlohmann::
   p.stiffness_rotational_n_m_per_rad = v.Get("stiffness_rotational_n_m_per_rad");
   p.stiffness_coupling_n_per_rad = v.Get("stiffness_coupling_n_per_rad");
   p.joint_damping_n_m_s_per_rad = v.Get("joint_damping_n_m_s_per_rad");
+  p.torque_rate_limit_n_m_per_s = v.Get("torque_rate_limit_n_m_per_s");
   p.force_p_gain = v.Get("force_p_gain");
   p.force_i_gain_per_s = v.Get("force_i_gain_per_s");
   p.force_integral_limit_n = v.Get("force_integral_limit_n");
@@ -52,16 +54,18 @@ SpatialSpring MakeSpring(const HybridForceImpedanceParams& p) {
 }  // namespace
 
 HybridForceImpedance::HybridForceImpedance(const HybridForceImpedanceParams& params)
-    : params_(params), spring_(MakeSpring(params)), tank_(params.tank) {}
+    : params_(params), spring_(MakeSpring(params)),
+      rate_limit_(params.torque_rate_limit_n_m_per_s), tank_(params.tank) {}
 
 std::vector<std::string> HybridForceImpedance::TelemetryNames() const {
   return {"u_spring_j",    "t_kinetic_j",      "e_total_j",        "e_tank_j",
           "p_task_w",      "tank_flow_w",      "power_scaling",    "tank_draw_switch",
           "tank_fill_switch", "f_desired_n",   "f_measured_n",     "f_error_n",
-          "f_integral_n",  "f_command_n"};
+          "f_integral_n",  "f_command_n", "torque_rate_saturated"};
 }
 
 void HybridForceImpedance::Reset(const RobotState& state, const RobotModel& /*model*/) {
+  rate_limit_.Reset();
   tank_.Reset();
   force_filtered_n_ = AppliedToolZForce(state.O_T_EE, state.O_F_ext);
   force_integral_n_ = 0.0;
@@ -111,9 +115,11 @@ Command HybridForceImpedance::Update(const RobotState& state, const RobotModel& 
   command.tau_nm = model.O_J_EE.transpose() * (spring.O_w_K + tank.power_scaling * w_F) -
                    params_.joint_damping_n_m_s_per_rad * dq;
   CheckFiniteTorque(kName, command.tau_nm, state.time_s);
+  // Last stage: the command's rate stays under the robot's reflex.
+  command.tau_nm = rate_limit_.Apply(command.tau_nm, dt_s);
 
   const double kinetic_j = detail::KineticEnergy(model.mass, dq);
-  command.telemetry.reserve(14);
+  command.telemetry.reserve(15);
   command.telemetry.push_back(spring.potential_j);
   command.telemetry.push_back(kinetic_j);
   command.telemetry.push_back(kinetic_j + spring.potential_j);
@@ -128,6 +134,7 @@ Command HybridForceImpedance::Update(const RobotState& state, const RobotModel& 
   command.telemetry.push_back(f_error_n);
   command.telemetry.push_back(force_integral_n_);
   command.telemetry.push_back(f_command_n);
+  command.telemetry.push_back(rate_limit_.saturated() ? 1.0 : 0.0);
   CheckFiniteTelemetry(*this, command.telemetry, state.time_s);
   return command;
 }

@@ -44,13 +44,6 @@ std::string JsonPointer(std::string_view key) {
   return (nlohmann::json::json_pointer() / std::string(key)).to_string();
 }
 
-std::string FormatNumber(double value) {
-  std::ostringstream out;
-  out.precision(15);
-  out << value;
-  return out.str();
-}
-
 ParamValues ParamSchema::Parse(const nlohmann::json& params, const std::string& source) const {
   if (!params.is_null() && !params.is_object()) {
     throw InputError(source + ": / = " + params.dump() +

@@ -118,7 +118,7 @@ Trigger ReadTrigger(const json& value, const std::string& location, double durat
 
 }  // namespace
 
-const std::vector<std::string>& BuiltinControllerNames() {
+const std::vector<std::string>& OverridableControllerNames() {
   static const std::vector<std::string> names = {"cartesian_impedance", "hybrid_force_impedance",
                                                  "energy_aware_impedance"};
   return names;
@@ -157,12 +157,12 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
     const json& overrides = root.Get("controller_overrides");
     const std::string loc = root.Location("controller_overrides");
     const std::string allowed_names =
-        JoinNames(BuiltinControllerNames()) + ", or a plugin label ending in \".so\"";
+        JoinNames(OverridableControllerNames()) + ", or a plugin label ending in \".so\"";
     if (!overrides.is_object()) {
       ThrowBadValue(loc, overrides, "must be an object: controller name -> object of parameters");
     }
     for (const auto& [name, params] : overrides.items()) {
-      const auto& builtin = BuiltinControllerNames();
+      const auto& builtin = OverridableControllerNames();
       const bool known = std::find(builtin.begin(), builtin.end(), name) != builtin.end() ||
                          EndsWith(name, ".so");
       if (!known) ThrowBadValue(loc + "/" + JsonPointerToken(name), params, "unknown controller \"" + name + "\"; allowed: " + allowed_names);

@@ -18,13 +18,6 @@ std::string Interval::ToString() const {
          (hi_closed ? "]" : ")");
 }
 
-std::string FormatNumber(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
-}
-
 std::string JsonValueText(const nlohmann::json& value) {
   constexpr std::size_t kMaxChars = 80;
   std::string text = value.dump();

@@ -94,7 +94,7 @@ TEST(Schema, TopLevelPropertiesAreExactlyTheLoaders) {
 TEST(Schema, ControllerOverrideNamesAgree) {
   const json names = Schema()["properties"]["controller_overrides"]["propertyNames"]["anyOf"];
   const std::vector<std::string> enumerated = names[0]["enum"];
-  EXPECT_EQ(enumerated, BuiltinControllerNames());
+  EXPECT_EQ(enumerated, OverridableControllerNames());
   for (const std::string& name : enumerated) {
     json doc = ValidCase();
     doc["controller_overrides"] = {{name, {{"any", "thing"}}}};

@@ -20,6 +20,7 @@ add_library(faultbench_energy_aware_plugin MODULE
   plugin.cpp
   ${FB_CONTROLLERS_DIR}/src/energy_aware_impedance.cpp
   ${FB_CONTROLLERS_DIR}/src/spatial_spring.cpp
+  ${FB_CONTROLLERS_DIR}/src/torque_rate_saturation.cpp
   ${FB_CONTROLLERS_DIR}/src/energy_tank.cpp
   ${FB_CONTROLLERS_DIR}/src/controller_fault.cpp
   ${FB_CONTROLLERS_DIR}/src/controller_params.cpp

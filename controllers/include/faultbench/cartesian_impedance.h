@@ -13,6 +13,7 @@
 #include "faultbench/controller.h"
 #include "faultbench/param_schema.h"
 #include "faultbench/spatial_spring.h"
+#include "faultbench/torque_rate_saturation.h"
 
 namespace faultbench {
 
@@ -22,6 +23,7 @@ struct CartesianImpedanceParams {
   double stiffness_rotational_n_m_per_rad = 40.0;   ///< K_r = k·I₃, N·m/rad
   double stiffness_coupling_n_per_rad = 0.0;        ///< K_c = k·I₃, N/rad
   double joint_damping_n_m_s_per_rad = 5.0;         ///< B = b·I₇
+  double torque_rate_limit_n_m_per_s = 999.0;      ///< last-stage rate saturation, N·m/s
 
   static ParamSchema Schema();
   /// Strict validation; throws InputError (see ParamSchema).
@@ -47,6 +49,7 @@ class CartesianImpedance final : public Controller {
  private:
   CartesianImpedanceParams params_;
   SpatialSpring spring_;
+  TorqueRateSaturation rate_limit_;
 };
 
 }  // namespace faultbench

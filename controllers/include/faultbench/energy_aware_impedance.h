@@ -37,6 +37,7 @@
 #include "faultbench/energy_tank.h"
 #include "faultbench/param_schema.h"
 #include "faultbench/spatial_spring.h"
+#include "faultbench/torque_rate_saturation.h"
 
 namespace faultbench {
 
@@ -46,6 +47,7 @@ struct EnergyAwareImpedanceParams {
   double stiffness_rotational_n_m_per_rad = 40.0;   ///< K_r = k·I₃, N·m/rad
   double stiffness_coupling_n_per_rad = 0.0;        ///< K_c = k·I₃, N/rad
   double joint_damping_n_m_s_per_rad = 5.0;         ///< B_init = b·I₇
+  double torque_rate_limit_n_m_per_s = 999.0;      ///< last-stage rate saturation, N·m/s
   double energy_limit_j = 0.7;                      ///< Ē_total, J
   double motion_power_limit_w = 0.5;                ///< P̄_motion, W
   EnergyTankParams tank;                            ///< Ē, E̲, E(0), P̲_tank
@@ -91,6 +93,7 @@ class EnergyAwareImpedance final : public Controller {
  private:
   EnergyAwareImpedanceParams params_;
   SpatialSpring spring_;
+  TorqueRateSaturation rate_limit_;
   EnergyTank tank_;
   double previous_energy_scaling_ = 1.0;
 };

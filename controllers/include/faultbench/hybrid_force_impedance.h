@@ -46,6 +46,7 @@
 #include "faultbench/energy_tank.h"
 #include "faultbench/param_schema.h"
 #include "faultbench/spatial_spring.h"
+#include "faultbench/torque_rate_saturation.h"
 
 namespace faultbench {
 
@@ -55,6 +56,7 @@ struct HybridForceImpedanceParams {
   double stiffness_rotational_n_m_per_rad = 10.0;   ///< K_r = k·I₃, N·m/rad
   double stiffness_coupling_n_per_rad = 0.0;        ///< K_c = k·I₃, N/rad
   double joint_damping_n_m_s_per_rad = 5.0;         ///< B = b·I₇
+  double torque_rate_limit_n_m_per_s = 999.0;      ///< last-stage rate saturation, N·m/s
   double force_p_gain = 0.2;                        ///< k_p, 1
   double force_i_gain_per_s = 5.0;                  ///< k_i, 1/s
   double force_integral_limit_n = 10.0;             ///< |I| bound, N
@@ -92,6 +94,7 @@ class HybridForceImpedance final : public Controller {
  private:
   HybridForceImpedanceParams params_;
   SpatialSpring spring_;
+  TorqueRateSaturation rate_limit_;
   EnergyTank tank_;
   double force_filtered_n_ = 0.0;
   double force_integral_n_ = 0.0;

@@ -1,6 +1,8 @@
 // Strict validation of a controller's JSON parameters against a small schema.
 #pragma once
 
+#include "faultbench/format.h"
+
 #include <string>
 #include <string_view>
 #include <vector>
@@ -59,8 +61,6 @@ class ParamSchema {
 /// JSON pointer text for a top-level key, escaped per RFC 6901 ("/a~1b").
 std::string JsonPointer(std::string_view key);
 
-/// Formats a number as messages show it (shortest round-trip-safe text).
-std::string FormatNumber(double value);
 
 /// Cross-parameter check: throws InputError unless lo <= value <= hi, naming
 /// `key` (the one reported as wrong) and the keys of the bounds, e.g.

@@ -15,7 +15,7 @@ namespace faultbench {
 
 /// Controller names a case may override parameters of (besides plugin
 /// labels: any string ending in ".so").
-const std::vector<std::string>& BuiltinControllerNames();
+const std::vector<std::string>& OverridableControllerNames();
 
 /// Contact channels a case may assign an ISO/TS 15066 body area to.
 const std::vector<std::string>& RegionChannelNames();

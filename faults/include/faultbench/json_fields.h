@@ -4,6 +4,8 @@
 // case-file loader and (through fault_params.h) by every fault injector.
 #pragma once
 
+#include "faultbench/format.h"
+
 #include <initializer_list>
 #include <string>
 #include <vector>
@@ -29,8 +31,6 @@ struct Interval {
   std::string ToString() const;
 };
 
-/// Shortest round-trip-free text of a number for messages: 25, 0.34, 1e-06.
-std::string FormatNumber(double value);
 
 /// A JSON value as it appears in a message (compact dump, long values cut).
 std::string JsonValueText(const nlohmann::json& value);
