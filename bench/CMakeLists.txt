@@ -14,6 +14,7 @@ add_library(faultbench_core
   src/runner.cpp
   src/scenario.cpp
   src/sha256.cpp
+  src/suite.cpp
   src/trace.cpp
   src/unscrew_task.cpp
   src/unscrewing_cell.cpp
@@ -33,7 +34,8 @@ target_compile_definitions(faultbench_core PRIVATE
 
 # The command-line tool: a thin main over the library.
 add_executable(faultbench cli/main.cpp)
-target_link_libraries(faultbench PRIVATE faultbench::core CLI11::CLI11 faultbench_warnings)
+target_link_libraries(faultbench PRIVATE faultbench::core faultbench::controllers faultbench::faults
+                      CLI11::CLI11 faultbench_warnings)
 target_compile_definitions(faultbench PRIVATE FAULTBENCH_VERSION="${PROJECT_VERSION}")
 
 if(FAULTBENCH_BUILD_TESTS)

@@ -51,25 +51,28 @@ double Norm3(const Trace& t, size_t row, size_t x) {
                    t.at(row, x + 2) * t.at(row, x + 2));
 }
 
-// Peak of the true plate/bench force and of |f_ext| from the first tick at
-// or after `from` that touches plate or bench, up to (not including) `until`.
-// Both are 0 when the tool does not touch plate or bench in the window: the
+// Peak of the true plate/bench/head force and of |f_ext| from the first tick
+// at or after `from` that touches one of them, up to (not including)
+// `until` (a bit that slips off a head may land on it again, which is an
+// impact on the product). Both are 0 when the tool touches none of them: the
 // event (loss, release) happened and nothing was hit. The estimate's window
 // also starts at the touch, so the decaying estimate of the force before the
 // loss is not counted as an impact.
 void ImpactPeaks(const Trace& t, size_t from, size_t until, std::optional<double>* force,
                  std::optional<double>* estimate) {
   const size_t plate = t.ColumnIndex("f_plate_peak"), bench = t.ColumnIndex("f_bench_peak");
+  const size_t head = t.ColumnIndex("f_head_peak");
   const size_t f_ext = t.ColumnIndex("f_ext_x");
   constexpr double kTouch_n = 0.1;
+  auto contact = [&](size_t r) { return std::max({t.at(r, plate), t.at(r, bench), t.at(r, head)}); };
   size_t start = from;
-  while (start < until && std::max(t.at(start, plate), t.at(start, bench)) < kTouch_n) ++start;
+  while (start < until && contact(start) < kTouch_n) ++start;
   *force = 0.0;
   *estimate = 0.0;
   if (start >= until) return;
   double peak = 0.0, peak_estimate = 0.0;
   for (size_t r = start; r < until; ++r) {
-    peak = std::max({peak, t.at(r, plate), t.at(r, bench)});
+    peak = std::max(peak, contact(r));
     peak_estimate = std::max(peak_estimate, Norm3(t, r, f_ext));
   }
   *force = peak;

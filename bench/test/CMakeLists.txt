@@ -11,3 +11,5 @@ faultbench_add_test(run_loop_test SOURCES run_loop_test.cpp LIBS faultbench::cor
 faultbench_add_test(cli_test SOURCES cli_test.cpp LIBS)
 target_compile_definitions(cli_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>")
 add_dependencies(cli_test faultbench)
+faultbench_add_test(suite_acceptance_test SOURCES suite_acceptance_test.cpp
+  LIBS faultbench::core faultbench::controllers faultbench::faults TIMEOUT 900)

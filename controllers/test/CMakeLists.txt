@@ -46,3 +46,6 @@ faultbench_add_test(controller_allocation_test SOURCES controller_allocation_tes
                     LIBS ${FB_CTL_TEST_LIBS})
 # The test replaces operator new/delete with malloc/free on purpose.
 target_compile_options(controller_allocation_test PRIVATE -Wno-mismatched-new-delete)
+
+# Closed loop in the bench's physics world (links the core's World).
+faultbench_add_test(closed_loop_test SOURCES closed_loop_test.cpp LIBS ${FB_CTL_TEST_LIBS})

@@ -39,13 +39,13 @@ struct RunSettings {
 
 /// Metrics of a run; empty where the run has no such event. Units in names.
 struct RunMetrics {
-  /// Peak true contact force on plate or bench after a contact loss (from the
-  /// first touch after the loss until a push starts or the run ends), N; 0
-  /// if the tool touched neither after the loss, empty without a loss.
+  /// Peak true contact force on plate, bench or screw head after a contact
+  /// loss (from the first touch after the loss until a push starts or the run
+  /// ends), N; 0 if the tool touched none after the loss, empty without one.
   std::optional<double> impact_force_contact_loss_n;
-  /// Peak true contact force on plate or bench after the push is released
-  /// (from the first touch after the release), N; 0 if nothing is touched,
-  /// empty without a push.
+  /// Peak true contact force on plate, bench or head after the push is
+  /// released (from the first touch after the release), N; 0 if nothing is
+  /// touched, empty without a push.
   std::optional<double> impact_force_after_push_n;
   /// The same two impacts on the robot's estimate |f_ext|, N.
   std::optional<double> impact_f_ext_contact_loss_n;

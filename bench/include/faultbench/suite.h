@@ -1,0 +1,49 @@
+// The suite: cases × controllers, each run in its own child process (so a
+// crashing plugin ends only its own run), up to `jobs` at a time, with the
+// per-run files and one suite summary.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "faultbench/runner.h"
+
+namespace faultbench {
+
+/// One run of the suite.
+struct SuiteItem {
+  Scenario scenario;
+  ControllerEntry controller;
+  /// Folder name of the controller (its name, or a plugin's file stem).
+  std::string controller_label;
+};
+
+/// Folder of a run's files below the output folder: <case>/<controller>.
+std::filesystem::path RunFolder(const SuiteItem& item);
+
+/// The JSON record of a run (summary.json of its folder).
+nlohmann::json RunRecordToJson(const RunRecord& record, const std::string& trace_sha256,
+                               const std::string& trace_file);
+
+/// Runs every item, each in a fresh child process, `jobs` at a time, and
+/// writes OUT/<case>/<controller>/{trace.csv,summary.json}. Returns the run
+/// records (the per-run summary.json contents) in item order. A child that
+/// crashes or writes no summary yields an `error` record naming the signal or
+/// exit code. If `interrupted` turns true (SIGINT), no new run starts, the
+/// running ones are stopped, and records are returned for those completed
+/// (the others are marked `error: interrupted`).
+std::vector<nlohmann::json> RunSuite(const std::vector<SuiteItem>& items, int jobs,
+                                     const std::filesystem::path& out,
+                                     const ControllerFactory& make_controller,
+                                     const FaultRegistry& faults, const RunSettings& settings,
+                                     const volatile bool* interrupted);
+
+/// Writes `records` as OUT/summary.json (atomically: temp file + rename).
+void WriteSuiteSummary(const std::filesystem::path& out, const std::vector<nlohmann::json>& records,
+                       const nlohmann::json& header);
+
+}  // namespace faultbench
