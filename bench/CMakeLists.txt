@@ -6,12 +6,15 @@ add_library(faultbench_core
   src/error.cpp
   src/fault.cpp
   src/format.cpp
+  src/golden.cpp
+  src/junit.cpp
   src/kdl_model.cpp
   src/physics_world.cpp
   src/reference.cpp
   src/robot_description.cpp
   src/run_loop.cpp
   src/runner.cpp
+  src/safety.cpp
   src/scenario.cpp
   src/sha256.cpp
   src/suite.cpp

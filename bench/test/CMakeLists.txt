@@ -13,3 +13,6 @@ target_compile_definitions(cli_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultb
 add_dependencies(cli_test faultbench)
 faultbench_add_test(suite_acceptance_test SOURCES suite_acceptance_test.cpp
   LIBS faultbench::core faultbench::controllers faultbench::faults TIMEOUT 900)
+faultbench_add_test(golden_test SOURCES golden_test.cpp LIBS faultbench::core)
+faultbench_add_test(safety_test SOURCES safety_test.cpp LIBS faultbench::core)
+faultbench_add_test(junit_test SOURCES junit_test.cpp LIBS faultbench::core)

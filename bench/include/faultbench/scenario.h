@@ -48,6 +48,12 @@ struct Scenario {
   std::vector<FaultSpec> faults;
   /// Body-region assignments of contact channels.
   std::vector<RegionAssignment> regions;
+  /// Safety checks expected to fail, per controller name (a known-unsafe
+  /// baseline): the gate passes when they fail and fails when they pass.
+  std::map<std::string, std::vector<std::string>> expected_failures;
+  /// Per-case overrides of golden tolerances: signal name -> {abs, rel,
+  /// shift_s} (structure validated by the loader; names by the golden module).
+  nlohmann::json golden_tolerances = nlohmann::json::object();
 };
 
 /// Creates fault injectors by type. The core is given one (faults/ provides

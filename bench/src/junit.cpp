@@ -1,0 +1,1 @@
+#include "faultbench/junit.h"
