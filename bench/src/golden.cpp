@@ -336,10 +336,9 @@ nlohmann::json GoldenComparison::ToJson() const {
 }
 
 std::string GoldenComparison::Summary() const {
-  if (pass) return "";
   std::string out;
   for (const std::string& f : failures) out += f + "\n";
-  return out + provenance + "\n";
+  return out;
 }
 
 std::vector<std::string> SelectGoldenSignals(const std::vector<std::string>& columns) {
@@ -462,11 +461,17 @@ GoldenComparison CompareToGolden(const Golden& golden, const Trace& trace,
            rm.at(key).dump());
     }
   }
+  // On any failure the provenance is the last line, so a reviewer reading
+  // only the failures still sees what made the golden.
+  auto finish = [&c]() {
+    if (!c.pass) c.failures.push_back(c.provenance);
+    return c;
+  };
   if (!c.pass) {
     fail(
         "signals and metrics not compared: the golden was made for a different case, "
         "controller or bench setting; review the change and bless again");
-    return c;
+    return finish();
   }
 
   // Signals present on one side only.
@@ -544,7 +549,7 @@ GoldenComparison CompareToGolden(const Golden& golden, const Trace& trace,
                                        : " (compared exactly)"));
     }
   }
-  return c;
+  return finish();
 }
 
 std::string GoldenToText(const Golden& g) {
@@ -603,6 +608,13 @@ std::optional<Golden> ParseGolden(const std::string& text, const std::string& so
   };
   bool complete = true;
   const std::vector<std::string_view> lines = SplitLines(text, &complete);
+  for (size_t i = 0; i < lines.size(); ++i) {
+    if (!lines[i].empty() && lines[i].back() == '\r') {
+      return failed("line " + std::to_string(i + 1) +
+                    " ends in CR LF: the file was converted on checkout (mark *.golden -text in "
+                    ".gitattributes) (unparsable)");
+    }
+  }
   if (lines.empty() || lines[0] != kFormatTag) {
     return failed("line 1: expected '" + std::string(kFormatTag) + "', got '" +
                   Clip(lines.empty() ? std::string_view() : lines[0]) +

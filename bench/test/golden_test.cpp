@@ -96,12 +96,25 @@ nlohmann::json Metrics(double impact_n = 27.0) {
 
 const nlohmann::json kNoOverrides = nlohmann::json::object();
 
-fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::path(::testing::TempDir()) / ("golden_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+// A fresh folder under the test temp dir, removed when the test ends.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name)
+      : path_(fs::path(::testing::TempDir()) / ("golden_test_" + name)) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
 
 std::string ReadText(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -123,9 +136,18 @@ const GoldenSignal& Signal(const Golden& g, const std::string& name) {
   return g.signals.front();
 }
 
+// The failures without the provenance line that ends them.
+std::vector<std::string> Problems(const GoldenComparison& c) {
+  if (c.pass) return c.failures;
+  EXPECT_FALSE(c.failures.empty());
+  if (c.failures.empty()) return {};
+  EXPECT_EQ(c.failures.back(), c.provenance);
+  return {c.failures.begin(), c.failures.end() - 1};
+}
+
 std::string Joined(const GoldenComparison& c) {
   std::string out;
-  for (const std::string& f : c.failures) out += f + "\n";
+  for (const std::string& f : Problems(c)) out += f + "\n";
   return out;
 }
 
@@ -220,7 +242,8 @@ TEST(GoldenSignals, DefaultSelectionAndFamilies) {
 // ----------------------------------------------------------- round trip
 
 TEST(GoldenFile, RoundTripPassesAndIsDeterministic) {
-  const fs::path dir = TempDir("round_trip");
+  const ScratchDir scratch("round_trip");
+  const fs::path& dir = scratch.path();
   const Trace trace = MakeTrace();
   const Golden made = MakeGolden(trace, Metrics(), Meta(), kNoOverrides);
   EXPECT_EQ(made.metadata.trace_rows, kRows);
@@ -264,7 +287,8 @@ TEST(GoldenFile, RoundTripPassesAndIsDeterministic) {
 }
 
 TEST(GoldenFile, FortySignalsFortySecondsStayUnderOneMebibyte) {
-  const fs::path dir = TempDir("size");
+  const ScratchDir scratch("size");
+  const fs::path& dir = scratch.path();
   const Trace trace = FortySignalTrace();
   ASSERT_EQ(SelectGoldenSignals(trace.columns()).size(), 40u);
   const Golden g = MakeGolden(trace, Metrics(), Meta(), kNoOverrides);
@@ -311,7 +335,7 @@ TEST(GoldenCompare, ForceScaledBy120PercentFailsWithItsDeviation) {
   const GoldenComparison c =
       CompareToGolden(g, MakeTrace({.plate_scale = 1.2}), Metrics(), Meta(), kNoOverrides);
   EXPECT_FALSE(c.pass);
-  ASSERT_EQ(c.failures.size(), 1u) << Joined(c);
+  ASSERT_EQ(Problems(c).size(), 1u) << Joined(c);
   // 15 N contact from 5 s becomes 18 N (band 1 + 0.05·15); the 30 N spike
   // becomes 36 N: the largest deviation, 6 N against a ±2.505 N band
   // (1 + 0.05·30 + half the 0.01 N resolution).
@@ -320,7 +344,8 @@ TEST(GoldenCompare, ForceScaledBy120PercentFailsWithItsDeviation) {
             "(window max: run 36, golden 30, band ±2.505); out of band in 1400 of 1600 windows");
   EXPECT_THAT(c.Summary(), HasSubstr("golden made with faultbench 0.4.0, commit f171219affa8, "
                                      "Bullet 3.24, compiler GNU 12.2.0"));
-  EXPECT_EQ(c.ToJson()["failures"].size(), 1u);
+  EXPECT_EQ(c.ToJson()["failures"].size(), 2u);
+  EXPECT_EQ(c.ToJson()["failures"][1], c.provenance);
 }
 
 TEST(GoldenCompare, ForceScaledBy102PercentPasses) {
@@ -345,7 +370,7 @@ TEST(GoldenCompare, SpikeShiftedBeyondShiftToleranceFails) {
     const GoldenComparison c = CompareToGolden(g, MakeTrace({.spike_shift_ticks = shift}),
                                                Metrics(), Meta(), kNoOverrides);
     EXPECT_FALSE(c.pass) << "shift " << shift;
-    ASSERT_EQ(c.failures.size(), 1u) << Joined(c);
+    ASSERT_EQ(Problems(c).size(), 1u) << Joined(c);
     EXPECT_THAT(c.failures[0], HasSubstr("f_plate_peak: leaves its band first at t = "));
     // Both the vanished spike (window at 15.6 s) and the new one fail.
     EXPECT_THAT(c.failures[0], HasSubstr("window max: run "));
@@ -372,7 +397,7 @@ TEST(GoldenCompare, MetadataMismatchFailsNamingTheField) {
   EXPECT_FALSE(c.pass);
   EXPECT_EQ(c.failures.front(), "metadata case_sha256: golden \"" + std::string(64, 'a') +
                                     "\", run \"" + std::string(64, 'c') + "\"");
-  EXPECT_THAT(c.failures.back(), HasSubstr("signals and metrics not compared"));
+  EXPECT_THAT(Problems(c).back(), HasSubstr("signals and metrics not compared"));
 
   m = Meta();
   m.controller_params_sha256 = std::string(64, 'd');
@@ -505,8 +530,7 @@ TEST(GoldenTolerances, MetricTolerancesBySuffix) {
 class GoldenReadErrors : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = TempDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
-    path_ = GoldenPath(dir_, "contact_loss", "energy_aware_impedance");
+    path_ = GoldenPath(scratch_.path(), "contact_loss", "energy_aware_impedance");
     WriteGolden(path_, MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides));
     text_ = ReadText(path_);
   }
@@ -515,7 +539,8 @@ class GoldenReadErrors : public ::testing::Test {
     EXPECT_FALSE(ReadGolden(path_, &error).has_value());
     return error;
   }
-  fs::path dir_, path_;
+  const ScratchDir scratch_{::testing::UnitTest::GetInstance()->current_test_info()->name()};
+  fs::path path_;
   std::string text_;
 };
 
@@ -584,6 +609,18 @@ TEST_F(GoldenReadErrors, BadTagAndBadJson) {
                                      "'f_plate_peak_min' (unparsable)"));
   WriteText(path_, text_ + text_.substr(text_.rfind('\n', text_.size() - 2) + 1));
   EXPECT_THAT(ReadError(), HasSubstr(": more rows than the header's 1600 windows (unparsable)"));
+}
+
+TEST_F(GoldenReadErrors, CrlfLineEnds) {
+  std::string crlf;
+  for (char ch : text_) {
+    if (ch == '\n') crlf += '\r';
+    crlf += ch;
+  }
+  WriteText(path_, crlf);
+  EXPECT_EQ(ReadError(), path_.string() +
+                             ": line 1 ends in CR LF: the file was converted on checkout (mark "
+                             "*.golden -text in .gitattributes) (unparsable)");
 }
 
 TEST_F(GoldenReadErrors, OverOneMebibyte) {

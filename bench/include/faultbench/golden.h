@@ -109,14 +109,15 @@ struct Golden {
 /// Outcome of CompareToGolden.
 struct GoldenComparison {
   bool pass = true;
-  /// One message per failed field, metric or signal.
+  /// One message per failed field, metric or signal; on failure the last
+  /// entry is the provenance line, so it is printed wherever failures are.
   std::vector<std::string> failures;
   /// "golden made with faultbench V, commit X, Bullet B, compiler Y; this
   /// run: ..." — for a reviewer to see on any failure.
   std::string provenance;
   /// {"pass": bool, "failures": [...], "provenance": "..."}.
   nlohmann::json ToJson() const;
-  /// Failures one per line, then the provenance (empty when passing).
+  /// The failures one per line, provenance last (empty when passing).
   std::string Summary() const;
 };
 
