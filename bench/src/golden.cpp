@@ -397,7 +397,7 @@ std::optional<GoldenTolerance> MetricTolerance(const std::string& metric) {
 
 Golden MakeGolden(const Trace& trace, const nlohmann::json& metrics, const GoldenMetadata& metadata,
                   const nlohmann::json& tolerance_overrides, double window_s) {
-  CheckOverrideStructure(tolerance_overrides, metadata.case_name);
+  CheckOverrideStructure(tolerance_overrides, metadata.case_name + ": ");
   FB_CHECK(metrics.is_object(), "golden metrics must be a JSON object");
   FB_CHECK(trace.HasColumn("t_s"), "golden of a trace without t_s");
   FB_CHECK(trace.num_rows() > 0, "golden of an empty trace");
@@ -440,7 +440,7 @@ Golden MakeGolden(const Trace& trace, const nlohmann::json& metrics, const Golde
 GoldenComparison CompareToGolden(const Golden& golden, const Trace& trace,
                                  const nlohmann::json& metrics, const GoldenMetadata& run_meta,
                                  const nlohmann::json& tolerance_overrides) {
-  CheckOverrideStructure(tolerance_overrides, run_meta.case_name);
+  CheckOverrideStructure(tolerance_overrides, run_meta.case_name + ": ");
   GoldenComparison c;
   c.provenance =
       "golden made with " + Provenance(golden.metadata) + "; this run: " + Provenance(run_meta);

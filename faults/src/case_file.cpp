@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
+#include <utility>
 #include <set>
 #include <sstream>
 
@@ -30,6 +32,72 @@ bool ValidCaseName(const std::string& name) {
 
 bool EndsWith(const std::string& s, const std::string& tail) {
   return s.size() > tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+// A controller a case may name (controller_overrides, expected_failures).
+bool KnownControllerName(const std::string& name) {
+  const auto& builtin = OverridableControllerNames();
+  return std::find(builtin.begin(), builtin.end(), name) != builtin.end() || EndsWith(name, ".so");
+}
+
+std::string AllowedControllerNames() {
+  return JoinNames(OverridableControllerNames()) + ", or a plugin label ending in \".so\"";
+}
+
+// expected_failures: controller name -> array of distinct check names.
+std::map<std::string, std::vector<std::string>> ReadExpectedFailures(const json& value,
+                                                                     const std::string& loc) {
+  if (!value.is_object()) {
+    ThrowBadValue(loc, value, "must be an object: controller name -> array of check names");
+  }
+  std::map<std::string, std::vector<std::string>> out;
+  for (const auto& [name, names] : value.items()) {
+    const std::string where = loc + "/" + JsonPointerToken(name);
+    if (!KnownControllerName(name)) {
+      ThrowBadValue(where, names, "unknown controller \"" + name + "\"; allowed: " + AllowedControllerNames());
+    }
+    if (!names.is_array()) {
+      ThrowBadValue(where, names, "must be an array of check names (strings of [a-z0-9_])");
+    }
+    std::vector<std::string>& list = out[name];
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const json& check = names[i];
+      const std::string at = where + "/" + std::to_string(i);
+      if (!check.is_string() || !ValidCaseName(check.get<std::string>())) {
+        ThrowBadValue(at, check,
+                      "must be a check name, a non-empty string of [a-z0-9_] (e.g. "
+                      "\"iso_transient_force_human\")");
+      }
+      if (std::find(list.begin(), list.end(), check.get<std::string>()) != list.end()) {
+        ThrowBadValue(at, check, "duplicate check name; each may appear once");
+      }
+      list.push_back(check.get<std::string>());
+    }
+  }
+  return out;
+}
+
+// golden_tolerances: signal name -> {abs, rel, shift_s}, each a number >= 0.
+// Signal names are checked by the golden module (it knows the signals).
+json ReadGoldenTolerances(const json& value, const std::string& loc) {
+  if (!value.is_object()) {
+    ThrowBadValue(loc, value, "must be an object: signal name -> {abs, rel, shift_s}");
+  }
+  for (const auto& [signal, tolerance] : value.items()) {
+    if (signal.empty()) ThrowBadValue(loc + "/", tolerance, "the signal name must not be empty");
+    const JsonObjectReader r(tolerance, loc + "/" + JsonPointerToken(signal),
+                             {"abs", "rel", "shift_s"},
+                             "tolerances of one signal: abs, rel, shift_s");
+    for (const auto& [key, unit] : {std::pair<std::string, std::string>{"abs", "the signal's unit"},
+                                    {"rel", "fraction of the golden value"},
+                                    {"shift_s", "s"}}) {
+      if (!r.Has(key)) continue;
+      const json& number = r.Get(key);
+      if (!number.is_number()) ThrowBadValue(r.Location(key), number, "must be a number >= 0 (" + unit + ")");
+      if (!(number.get<double>() >= 0.0)) ThrowBadValue(r.Location(key), number, "must be >= 0 (" + unit + ")");
+    }
+  }
+  return value;
 }
 
 // Parses JSON text, rejecting duplicate keys (nlohmann would keep the last).
@@ -140,7 +208,8 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
   }
   const JsonObjectReader root(doc, f + ": ",
                               {"name", "description", "duration_s", "controller_overrides",
-                               "faults", "body_regions"},
+                               "faults", "body_regions", "expected_failures",
+                               "golden_tolerances"},
                               "a fault case");
   // JsonObjectReader::Location joins with '/': root pointers read "<file>: /key".
   Scenario s;
@@ -156,15 +225,12 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
   if (root.Has("controller_overrides")) {
     const json& overrides = root.Get("controller_overrides");
     const std::string loc = root.Location("controller_overrides");
-    const std::string allowed_names =
-        JoinNames(OverridableControllerNames()) + ", or a plugin label ending in \".so\"";
+    const std::string allowed_names = AllowedControllerNames();
     if (!overrides.is_object()) {
       ThrowBadValue(loc, overrides, "must be an object: controller name -> object of parameters");
     }
     for (const auto& [name, params] : overrides.items()) {
-      const auto& builtin = OverridableControllerNames();
-      const bool known = std::find(builtin.begin(), builtin.end(), name) != builtin.end() ||
-                         EndsWith(name, ".so");
+      const bool known = KnownControllerName(name);
       if (!known) ThrowBadValue(loc + "/" + JsonPointerToken(name), params, "unknown controller \"" + name + "\"; allowed: " + allowed_names);
       if (!params.is_object()) {
         ThrowBadValue(loc + "/" + JsonPointerToken(name), params, "must be an object of controller parameters");
@@ -209,6 +275,14 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
       }
       s.regions.push_back({channel, v.get<int>()});
     }
+  }
+  if (root.Has("expected_failures")) {
+    s.expected_failures =
+        ReadExpectedFailures(root.Get("expected_failures"), root.Location("expected_failures"));
+  }
+  if (root.Has("golden_tolerances")) {
+    s.golden_tolerances =
+        ReadGoldenTolerances(root.Get("golden_tolerances"), root.Location("golden_tolerances"));
   }
   return s;
 }

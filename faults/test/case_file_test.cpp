@@ -107,7 +107,7 @@ TEST(CaseFile, UnknownTopLevelKey) {
   doc["durations"] = 3;
   EXPECT_EQ(LoadError(doc),
             "x.json: /durations = 3: unknown key; allowed: name, description, duration_s, "
-            "controller_overrides, faults, body_regions");
+            "controller_overrides, faults, body_regions, expected_failures, golden_tolerances");
 }
 
 TEST(CaseFile, UnknownKeyInFault) {
@@ -470,6 +470,113 @@ TEST(CaseFile, LoadScenarioReadsAFileAndNamesItInMessages) {
               file.string() + ": /faults/0/params/length_deficit_mm = -3: must be in [0, 25) (mm)");
   }
   std::filesystem::remove(file);
+}
+
+// --- expected_failures and golden_tolerances ---
+
+TEST(CaseFile, ExpectedFailuresLoad) {
+  json doc = ValidCase();
+  doc["expected_failures"] = {
+      {"cartesian_impedance", {"iso_transient_force_human", "energy_total"}},
+      {"libmine.so", json::array({"passivity"})},
+      {"hybrid_force_impedance", json::array()}};
+  const Scenario s = Parse(doc.dump());
+  ASSERT_EQ(s.expected_failures.size(), 3u);
+  EXPECT_EQ(s.expected_failures.at("cartesian_impedance"),
+            (std::vector<std::string>{"iso_transient_force_human", "energy_total"}));
+  EXPECT_EQ(s.expected_failures.at("libmine.so"), std::vector<std::string>{"passivity"});
+  EXPECT_TRUE(s.expected_failures.at("hybrid_force_impedance").empty());
+  doc["expected_failures"] = json::object();
+  EXPECT_TRUE(Parse(doc.dump()).expected_failures.empty());
+}
+
+TEST(CaseFile, GoldenTolerancesLoad) {
+  json doc = ValidCase();
+  doc["golden_tolerances"] = {{"f_ext_z", {{"abs", 0.5}, {"rel", 0.02}, {"shift_s", 0.003}}},
+                              {"e_kin_j", {{"rel", 0}}},
+                              {"tcp_x", json::object()}};
+  const Scenario s = Parse(doc.dump());
+  EXPECT_EQ(s.golden_tolerances, doc["golden_tolerances"]);
+  EXPECT_EQ(s.golden_tolerances.at("f_ext_z").at("shift_s"), 0.003);
+}
+
+TEST(CaseFile, AbsentNewKeysLeaveEmptyFields) {
+  const Scenario s = Parse(ValidCase().dump());
+  EXPECT_TRUE(s.expected_failures.empty());
+  EXPECT_EQ(s.golden_tolerances, json::object());
+}
+
+TEST(CaseFile, BadExpectedFailures) {
+  const auto error = [](const json& value) {
+    json doc = ValidCase();
+    doc["expected_failures"] = value;
+    return LoadError(doc);
+  };
+  EXPECT_EQ(error(json::array({"energy_total"})),
+            "x.json: /expected_failures = [\"energy_total\"]: must be an object: controller name "
+            "-> array of check names");
+  EXPECT_EQ(error({{"impedance", json::array()}}),
+            "x.json: /expected_failures/impedance = []: unknown controller \"impedance\"; "
+            "allowed: cartesian_impedance, hybrid_force_impedance, energy_aware_impedance, or a "
+            "plugin label ending in \".so\"");
+  EXPECT_EQ(error({{"cartesian_impedance", "energy_total"}}),
+            "x.json: /expected_failures/cartesian_impedance = \"energy_total\": must be an array "
+            "of check names (strings of [a-z0-9_])");
+  const std::string tail =
+      ": must be a check name, a non-empty string of [a-z0-9_] (e.g. "
+      "\"iso_transient_force_human\")";
+  EXPECT_EQ(error({{"cartesian_impedance", {"energy_total", 3}}}),
+            "x.json: /expected_failures/cartesian_impedance/1 = 3" + tail);
+  EXPECT_EQ(error({{"cartesian_impedance", {"Energy_Total"}}}),
+            "x.json: /expected_failures/cartesian_impedance/0 = \"Energy_Total\"" + tail);
+  EXPECT_EQ(error({{"cartesian_impedance", {""}}}),
+            "x.json: /expected_failures/cartesian_impedance/0 = \"\"" + tail);
+  EXPECT_EQ(error({{"cartesian_impedance", {"energy-total"}}}),
+            "x.json: /expected_failures/cartesian_impedance/0 = \"energy-total\"" + tail);
+  EXPECT_EQ(error({{"energy_aware_impedance", {"passivity", "passivity"}}}),
+            "x.json: /expected_failures/energy_aware_impedance/1 = \"passivity\": duplicate check "
+            "name; each may appear once");
+}
+
+TEST(CaseFile, BadGoldenTolerances) {
+  const auto error = [](const json& value) {
+    json doc = ValidCase();
+    doc["golden_tolerances"] = value;
+    return LoadError(doc);
+  };
+  EXPECT_EQ(error(json::array()),
+            "x.json: /golden_tolerances = []: must be an object: signal name -> {abs, rel, "
+            "shift_s}");
+  EXPECT_EQ(error({{"f_ext_z", 0.5}}),
+            "x.json: /golden_tolerances/f_ext_z = 0.5: must be an object (tolerances of one "
+            "signal: abs, rel, shift_s)");
+  EXPECT_EQ(error({{"f_ext_z", {{"absolute", 0.5}}}}),
+            "x.json: /golden_tolerances/f_ext_z/absolute = 0.5: unknown key; allowed: abs, rel, "
+            "shift_s");
+  EXPECT_EQ(error({{"f_ext_z", {{"abs", -0.5}}}}),
+            "x.json: /golden_tolerances/f_ext_z/abs = -0.5: must be >= 0 (the signal's unit)");
+  EXPECT_EQ(error({{"f_ext_z", {{"rel", "1%"}}}}),
+            "x.json: /golden_tolerances/f_ext_z/rel = \"1%\": must be a number >= 0 (fraction of "
+            "the golden value)");
+  EXPECT_EQ(error({{"f_ext_z", {{"shift_s", -1}}}}),
+            "x.json: /golden_tolerances/f_ext_z/shift_s = -1: must be >= 0 (s)");
+  EXPECT_EQ(error({{"f_ext_z", {{"shift_s", nullptr}}}}),
+            "x.json: /golden_tolerances/f_ext_z/shift_s = null: must be a number >= 0 (s)");
+  EXPECT_EQ(error({{"a/b", {{"abs", true}}}}),
+            "x.json: /golden_tolerances/a~1b/abs = true: must be a number >= 0 (the signal's "
+            "unit)");
+  EXPECT_EQ(error({{"", {{"abs", 1}}}}),
+            "x.json: /golden_tolerances/ = {\"abs\":1}: the signal name must not be empty");
+}
+
+TEST(CaseFile, DuplicateKeysInNewObjectsAreRejected) {
+  const std::string base =
+      R"({"name": "a", "description": "", "duration_s": 1, "faults": [], )";
+  EXPECT_EQ(LoadError(base + R"("golden_tolerances": {"x": {"abs": 1, "abs": 2}}})"),
+            "x.json: duplicate key \"abs\" in an object; each key may appear once");
+  EXPECT_EQ(LoadError(base +
+                      R"("expected_failures": {"libx.so": [], "libx.so": ["passivity"]}})"),
+            "x.json: duplicate key \"libx.so\" in an object; each key may appear once");
 }
 
 TEST(CaseFile, EmptyFaultListIsValid) {

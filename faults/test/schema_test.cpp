@@ -85,6 +85,8 @@ TEST(Schema, TopLevelPropertiesAreExactlyTheLoaders) {
   const json schema = Schema();
   json doc = ValidCase();
   doc["controller_overrides"] = {{"cartesian_impedance", json::object()}};
+  doc["expected_failures"] = {{"cartesian_impedance", {"energy_total"}}};
+  doc["golden_tolerances"] = {{"f_ext_z", {{"abs", 1}}}};
   for (const std::string& key : Keys(schema["properties"])) EXPECT_TRUE(doc.contains(key)) << key;
   EXPECT_NO_THROW(Parse(doc.dump()));
   doc["not_in_schema"] = 1;
@@ -240,6 +242,55 @@ TEST(Schema, BodyRegionsAgree) {
   json doc = ValidCase();
   doc["body_regions"]["not_in_schema"] = 1;
   EXPECT_EQ(AllowedFromError(LoadError(doc)), Keys(regions["properties"]));
+}
+
+TEST(Schema, ExpectedFailuresAgree) {
+  const json property = Schema()["properties"]["expected_failures"];
+  EXPECT_EQ(property["type"], "object");
+  const json names = property["propertyNames"]["anyOf"];
+  const std::vector<std::string> enumerated = names[0]["enum"];
+  EXPECT_EQ(enumerated, OverridableControllerNames());
+  EXPECT_EQ(names[1]["pattern"], "^.+\\.so$");
+  const json& list = property["additionalProperties"];
+  EXPECT_EQ(list["type"], "array");
+  EXPECT_EQ(list["uniqueItems"], true);
+  EXPECT_EQ(list["items"]["type"], "string");
+  EXPECT_EQ(list["items"]["pattern"], "^[a-z0-9_]+$");
+  for (const std::string& name : enumerated) {
+    json doc = ValidCase();
+    doc["expected_failures"] = {{name, {"energy_total", "iso_transient_force_human"}}};
+    EXPECT_NO_THROW(Parse(doc.dump())) << name;
+  }
+  json doc = ValidCase();
+  doc["expected_failures"] = {{"x.so", {"a", "a"}}};  // uniqueItems
+  EXPECT_NE(LoadError(doc), "no error");
+  doc["expected_failures"] = {{"x.so", {"A"}}};  // pattern
+  EXPECT_NE(LoadError(doc), "no error");
+  doc["expected_failures"] = {{"not_a_controller", json::array()}};  // propertyNames
+  EXPECT_NE(LoadError(doc), "no error");
+}
+
+TEST(Schema, GoldenTolerancesAgree) {
+  const json property = Schema()["properties"]["golden_tolerances"];
+  EXPECT_EQ(property["type"], "object");
+  EXPECT_EQ(property["propertyNames"]["minLength"], 1);
+  const json& tolerance = property["additionalProperties"];
+  EXPECT_EQ(tolerance["additionalProperties"], false);
+  json doc = ValidCase();
+  doc["golden_tolerances"] = {{"f_ext_z", {{"not_in_schema", 1}}}};
+  EXPECT_EQ(AllowedFromError(LoadError(doc)), Keys(tolerance["properties"]));
+  for (const auto& [key, bound] : tolerance["properties"].items()) {
+    EXPECT_EQ(bound["type"], "number") << key;
+    ASSERT_TRUE(bound.contains("minimum")) << key;
+    doc["golden_tolerances"] = {{"f_ext_z", {{key, bound["minimum"]}}}};
+    EXPECT_EQ(LoadError(doc), "no error") << key;
+    doc["golden_tolerances"] = {{"f_ext_z", {{key, bound["minimum"].get<double>() - 1e-9}}}};
+    EXPECT_NE(LoadError(doc), "no error") << key;
+    doc["golden_tolerances"] = {{"f_ext_z", {{key, 1e9}}}};  // no maximum
+    EXPECT_EQ(LoadError(doc), "no error") << key;
+  }
+  doc["golden_tolerances"] = {{"", json::object()}};  // minLength
+  EXPECT_NE(LoadError(doc), "no error");
 }
 
 }  // namespace

@@ -30,8 +30,9 @@
 // form ("27.3", "0", "-0.00012"): rounding costs at most abs/200 of a band,
 // and a diff shows only changes a reviewer could care about. Signals whose
 // abs tolerance is 0 are written with 7 significant digits. Default window
-// 25 ms: a 40 s run with the ~48 default signals of the hybrid controller is
-// 570–680 kB (at 20 ms it was 720–850 kB, with 7 significant digits 1.5 MB).
+// 25 ms: the shipped 40 s runs (39–48 default signals) give 390–680 kB, and
+// 40 signals of pure noise 790 kB. At 20 ms they would be up to 850 kB, and
+// with 7 significant digits everywhere 1.1–1.6 MB: over the limit.
 #pragma once
 
 #include <cstdint>

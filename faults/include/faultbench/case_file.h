@@ -29,7 +29,10 @@ const std::vector<std::string>& RegionChannelNames();
 /// <what is allowed>" for anything not in the format: unreadable file,
 /// unparsable JSON, unknown key at any level, wrong type, out-of-range
 /// value, missing required key, unknown fault type, a trigger that can
-/// never fire.
+/// never fire. The optional expected_failures (controller -> distinct check
+/// names of [a-z0-9_]) and golden_tolerances (signal -> {abs, rel, shift_s},
+/// each >= 0) are validated in structure; the check and signal names
+/// themselves are judged by the verdict and the golden comparison.
 Scenario LoadScenario(const std::filesystem::path& file, const FaultRegistry& registry,
                       const CellParams& cell, const TaskParams& task);
 
