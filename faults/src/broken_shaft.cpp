@@ -19,17 +19,17 @@ FaultType BrokenShaftType() {
   t.type = "broken_shaft";
   t.summary = "the screw is shorter than planned (shaft broken off); it comes free early";
   t.params = {
-      {"length_deficit_mm", ParamSpec::Kind::kNumber, "mm", d.length_deficit_mm,
+      {"length_deficit_mm", FaultParamSpec::Kind::kNumber, "mm", d.length_deficit_mm,
        Interval::ClosedOpen(0.0, planned_mm), "how much shorter than planned the screw is"},
   };
   t.factory = [specs = t.params](const Trigger& trigger, const nlohmann::json& params,
                                  const std::string& where) -> std::unique_ptr<FaultInjector> {
-    const ParamValues v = ValidateParams(params, specs, where);
+    const FaultParamValues v = ValidateParams(params, specs, where);
     BrokenShaftParams p;
     p.length_deficit_mm = v.Number("length_deficit_mm");
     return std::make_unique<BrokenShaft>(trigger, p);
   };
-  t.free_rise_m = [](const ParamValues& v, const CellParams& cell) {
+  t.free_rise_m = [](const FaultParamValues& v, const CellParams& cell) {
     return cell.planned_length_m - v.Number("length_deficit_mm") * 1e-3;
   };
   return t;

@@ -6,12 +6,12 @@
 
 namespace faultbench {
 
-double ParamValues::Number(const std::string& key) const {
+double FaultParamValues::Number(const std::string& key) const {
   FB_CHECK(values_.contains(key) && values_.at(key).is_number(), "no number parameter " << key);
   return values_.at(key).get<double>();
 }
 
-Eigen::Vector3d ParamValues::Direction(const std::string& key) const {
+Eigen::Vector3d FaultParamValues::Direction(const std::string& key) const {
   FB_CHECK(values_.contains(key) && values_.at(key).is_array(), "no direction parameter " << key);
   const nlohmann::json& v = values_.at(key);
   const Eigen::Vector3d d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
@@ -19,27 +19,27 @@ Eigen::Vector3d ParamValues::Direction(const std::string& key) const {
   return d.normalized();
 }
 
-bool ParamValues::Given(const std::string& key) const {
+bool FaultParamValues::Given(const std::string& key) const {
   return std::find(given_.begin(), given_.end(), key) != given_.end();
 }
 
-ParamValues ValidateParams(const nlohmann::json& params, const std::vector<ParamSpec>& specs,
+FaultParamValues ValidateParams(const nlohmann::json& params, const std::vector<FaultParamSpec>& specs,
                            const std::string& where) {
   std::vector<std::string> keys;
-  for (const ParamSpec& spec : specs) keys.push_back(spec.key);
+  for (const FaultParamSpec& spec : specs) keys.push_back(spec.key);
   const JsonObjectReader reader(params, where + "/params", keys, "parameters of the fault");
-  ParamValues out;
-  for (const ParamSpec& spec : specs) {
+  FaultParamValues out;
+  for (const FaultParamSpec& spec : specs) {
     if (!reader.Has(spec.key)) {
       out.values_[spec.key] = spec.default_value;
       continue;
     }
     out.given_.push_back(spec.key);
     switch (spec.kind) {
-      case ParamSpec::Kind::kNumber:
+      case FaultParamSpec::Kind::kNumber:
         out.values_[spec.key] = reader.CheckNumber(spec.key, spec.range, spec.unit);
         break;
-      case ParamSpec::Kind::kDirection: {
+      case FaultParamSpec::Kind::kDirection: {
         const nlohmann::json& v = reader.Get(spec.key);
         const std::string allowed =
             "must be a non-zero 3-vector of numbers [x, y, z] (" + spec.unit + ")";
@@ -58,12 +58,12 @@ ParamValues ValidateParams(const nlohmann::json& params, const std::vector<Param
   return out;
 }
 
-std::string DescribeParams(const ParamValues& values, const std::vector<ParamSpec>& specs,
+std::string DescribeParams(const FaultParamValues& values, const std::vector<FaultParamSpec>& specs,
                            const std::string& indent) {
   std::string out;
-  for (const ParamSpec& spec : specs) {
+  for (const FaultParamSpec& spec : specs) {
     out += indent + spec.key + " = ";
-    if (spec.kind == ParamSpec::Kind::kNumber) {
+    if (spec.kind == FaultParamSpec::Kind::kNumber) {
       out += FormatNumber(values.Number(spec.key)) + " " + spec.unit;
     } else {
       const Eigen::Vector3d d = values.Direction(spec.key);

@@ -16,16 +16,16 @@ FaultType StrippedHeadType() {
   t.type = "stripped_head";
   t.summary = "the head recess strips: no more torque, and the bit cams out sideways";
   t.params = {
-      {"cam_out_force_n", ParamSpec::Kind::kNumber, "N", d.cam_out_force_n,
+      {"cam_out_force_n", FaultParamSpec::Kind::kNumber, "N", d.cam_out_force_n,
        Interval::Closed(0.0, 100.0), "lateral cam-out push of the head on the bit tip"},
-      {"direction_deg", ParamSpec::Kind::kNumber, "deg", d.direction_deg,
+      {"direction_deg", FaultParamSpec::Kind::kNumber, "deg", d.direction_deg,
        Interval::Closed(-180.0, 180.0), "push direction in the base x-y plane from +x"},
-      {"max_push_s", ParamSpec::Kind::kNumber, "s", d.max_push_s, Interval::OpenClosed(0.0, 10.0),
+      {"max_push_s", FaultParamSpec::Kind::kNumber, "s", d.max_push_s, Interval::OpenClosed(0.0, 10.0),
        "the push ends at the latest this long after firing"},
   };
   t.factory = [specs = t.params](const Trigger& trigger, const nlohmann::json& params,
                                  const std::string& where) -> std::unique_ptr<FaultInjector> {
-    const ParamValues v = ValidateParams(params, specs, where);
+    const FaultParamValues v = ValidateParams(params, specs, where);
     StrippedHeadParams p;
     p.cam_out_force_n = v.Number("cam_out_force_n");
     p.direction_deg = v.Number("direction_deg");

@@ -60,11 +60,11 @@ TEST(Registry, FactoryValidatesParamsWithTheWhereString) {
 
 TEST(Registry, EveryParameterHasUnitMeaningAndADefaultInRange) {
   for (const FaultType& type : BuiltinFaultTypes()) {
-    for (const ParamSpec& spec : type.params) {
+    for (const FaultParamSpec& spec : type.params) {
       SCOPED_TRACE(type.type + "/" + spec.key);
       EXPECT_FALSE(spec.unit.empty());
       EXPECT_FALSE(spec.meaning.empty());
-      if (spec.kind == ParamSpec::Kind::kNumber) {
+      if (spec.kind == FaultParamSpec::Kind::kNumber) {
         ASSERT_TRUE(spec.default_value.is_number());
         EXPECT_TRUE(spec.range.Contains(spec.default_value.get<double>()));
       } else {
@@ -89,7 +89,7 @@ TEST(FaultParams, IntervalTextAndMembership) {
 TEST(FaultParams, ValidateFillsDefaultsAndMarksGivenKeys) {
   const FaultType* type = FindBuiltinFaultType("bit_slip");
   ASSERT_NE(type, nullptr);
-  const ParamValues v = ValidateParams({{"force_n", 20}}, type->params, "x.json: /faults/0");
+  const FaultParamValues v = ValidateParams({{"force_n", 20}}, type->params, "x.json: /faults/0");
   EXPECT_EQ(v.Number("force_n"), 20.0);
   EXPECT_TRUE(v.Given("force_n"));
   EXPECT_EQ(v.Number("direction_deg"), 0.0);

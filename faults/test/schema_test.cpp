@@ -203,12 +203,12 @@ TEST(Schema, ParamsOfEveryTypeAgreeInKeysDefaultsAndBounds) {
     EXPECT_EQ(AllowedFromError(LoadError(doc)), Keys(params["properties"]));
     // The same defaults and bounds as the injector's table.
     ASSERT_EQ(params["properties"].size(), type.params.size());
-    for (const ParamSpec& spec : type.params) {
+    for (const FaultParamSpec& spec : type.params) {
       SCOPED_TRACE(spec.key);
       ASSERT_TRUE(params["properties"].contains(spec.key));
       const json& property = params["properties"][spec.key];
       EXPECT_EQ(property["default"], spec.default_value);
-      if (spec.kind == ParamSpec::Kind::kNumber) {
+      if (spec.kind == FaultParamSpec::Kind::kNumber) {
         EXPECT_EQ(property["type"], "number");
         CheckBound(ValidCase(), fault, spec.key, property, spec.range);
       } else {

@@ -18,7 +18,7 @@
 namespace faultbench {
 
 /// One parameter of a fault injector.
-struct ParamSpec {
+struct FaultParamSpec {
   enum class Kind {
     kNumber,     ///< a JSON number in `range`
     kDirection,  ///< a JSON array of 3 numbers, not all zero (normalised on use)
@@ -37,7 +37,7 @@ struct ParamSpec {
 };
 
 /// Validated parameter values with defaults filled in.
-class ParamValues {
+class FaultParamValues {
  public:
   double Number(const std::string& key) const;
   /// A kDirection parameter, normalised to unit length.
@@ -48,7 +48,7 @@ class ParamValues {
   const nlohmann::json& json() const { return values_; }
 
  private:
-  friend ParamValues ValidateParams(const nlohmann::json&, const std::vector<ParamSpec>&,
+  friend FaultParamValues ValidateParams(const nlohmann::json&, const std::vector<FaultParamSpec>&,
                                     const std::string&);
   nlohmann::json values_ = nlohmann::json::object();
   std::vector<std::string> given_;
@@ -58,7 +58,7 @@ class ParamValues {
 /// "<file>: /faults/<i>"; messages read "<where>/params/<key> = <value>:
 /// must be in [a, b] (<unit>)". Throws InputError for a non-object, an
 /// unknown key, a wrong type or an out-of-range value.
-ParamValues ValidateParams(const nlohmann::json& params, const std::vector<ParamSpec>& specs,
+FaultParamValues ValidateParams(const nlohmann::json& params, const std::vector<FaultParamSpec>& specs,
                            const std::string& where);
 
 /// What faults/ knows of a fault type beyond the core registry: its
@@ -67,17 +67,17 @@ struct FaultType {
   std::string type;
   /// One line for `faultbench list`.
   std::string summary;
-  std::vector<ParamSpec> params;
+  std::vector<FaultParamSpec> params;
   FaultRegistry::Factory factory;
   /// Optional, for the timeline's estimate only: the screw rise at which the
   /// screw comes free once this fault has fired (broken_shaft: planned
   /// length − deficit), m. Empty for faults that do not change it.
-  std::function<double(const ParamValues&, const CellParams&)> free_rise_m;
+  std::function<double(const FaultParamValues&, const CellParams&)> free_rise_m;
 };
 
 /// "length_deficit_mm = 10 mm" lines for the effective values (defaults
 /// marked "(default)"), one per parameter, each prefixed by `indent`.
-std::string DescribeParams(const ParamValues& values, const std::vector<ParamSpec>& specs,
+std::string DescribeParams(const FaultParamValues& values, const std::vector<FaultParamSpec>& specs,
                            const std::string& indent);
 
 }  // namespace faultbench
