@@ -39,7 +39,19 @@ target_compile_definitions(faultbench_core PRIVATE
 add_executable(faultbench cli/main.cpp)
 target_link_libraries(faultbench PRIVATE faultbench::core faultbench::controllers faultbench::faults
                       CLI11::CLI11 faultbench_warnings)
-target_compile_definitions(faultbench PRIVATE FAULTBENCH_VERSION="${PROJECT_VERSION}")
+# Provenance written into golden files and summaries.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+                WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+                OUTPUT_VARIABLE FAULTBENCH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET)
+if(NOT FAULTBENCH_GIT_COMMIT)
+  set(FAULTBENCH_GIT_COMMIT "unknown")
+endif()
+target_compile_definitions(faultbench PRIVATE
+  FAULTBENCH_VERSION="${PROJECT_VERSION}"
+  FAULTBENCH_GIT_COMMIT="${FAULTBENCH_GIT_COMMIT}"
+  FAULTBENCH_BULLET_VERSION="${BULLET_VERSION}"
+  FAULTBENCH_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
 
 if(FAULTBENCH_BUILD_TESTS)
   add_subdirectory(test)

@@ -4,10 +4,13 @@
 // 3 internal error.
 #include <signal.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include <CLI/CLI.hpp>
 
@@ -15,9 +18,14 @@
 #include "faultbench/case_file.h"
 #include "faultbench/controller_registry.h"
 #include "faultbench/demo.h"
+#include "faultbench/energy_aware_impedance.h"
 #include "faultbench/error.h"
+#include "faultbench/hybrid_force_impedance.h"
+#include "faultbench/junit.h"
+#include "faultbench/sha256.h"
 #include "faultbench/suite.h"
 #include "faultbench/timeline.h"
+#include "faultbench/world.h"
 
 namespace fb = faultbench;
 
@@ -104,35 +112,143 @@ std::string FormatMetric(const nlohmann::json& v) {
   return buffer;
 }
 
-int RunSuiteCommand(const std::vector<std::string>& case_args,
-                    const std::vector<std::string>& controller_args,
-                    const std::filesystem::path& out, int jobs) {
-  const fb::RunSettings settings;
-  // Everything is validated before the first run starts.
-  std::vector<fb::Scenario> scenarios;
+// What a built-in controller promises about its energy, from its
+// parameters; checked on the physics. Plugins promise nothing (yet).
+fb::ControllerPromises PromisesFor(const std::string& name, const nlohmann::json& params,
+                                   const std::string& source) {
+  fb::ControllerPromises p;
+  auto tank = [&p](const fb::EnergyTankParams& t) {
+    p.tank_min_j = t.energy_min_j;
+    p.tank_max_j = t.energy_max_j;
+    p.tank_initial_j = t.energy_initial_j;
+  };
+  if (name == "energy_aware_impedance") {
+    const auto params_ = fb::EnergyAwareImpedanceParams::FromJson(params, source);
+    p.max_e_total_j = params_.energy_limit_j;
+    tank(params_.tank);
+    p.source = "energy_aware_impedance parameters energy_limit_j and tank_* (paper Table I)";
+  } else if (name == "hybrid_force_impedance") {
+    tank(fb::HybridForceImpedanceParams::FromJson(params, source).tank);
+    p.source = "hybrid_force_impedance parameters tank_* (paper Table I)";
+  }
+  return p;
+}
+
+std::string FileSha256(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return fb::Sha256Hex(text.str());
+}
+
+struct Selection {
+  std::vector<std::string> cases, controllers;
+  std::filesystem::path params_file;
+};
+
+// Builds every run of a selection, validating everything (cases, controller
+// names and parameters) before anything runs.
+std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSettings& settings) {
   std::vector<std::filesystem::path> files;
-  if (case_args.empty()) {
+  if (sel.cases.empty()) {
     files = fb::DefaultCaseFiles();
   } else {
-    for (const std::string& c : case_args) files.push_back(ResolveCase(c));
+    for (const std::string& c : sel.cases) files.push_back(ResolveCase(c));
   }
-  for (const auto& f : files) {
-    scenarios.push_back(fb::LoadScenario(f, fb::BuiltinFaults(), settings.cell, settings.task));
+  nlohmann::json extra = nlohmann::json::object();
+  if (!sel.params_file.empty()) {
+    std::ifstream in(sel.params_file);
+    if (!in) throw fb::InputError(sel.params_file.string() + ": cannot open parameter file");
+    try {
+      extra = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+      throw fb::InputError(sel.params_file.string() + ": not valid JSON: " + e.what());
+    }
+    if (!extra.is_object()) {
+      throw fb::InputError(sel.params_file.string() +
+                           ": / must be an object {\"<controller>\": {parameters}}");
+    }
   }
   std::vector<std::string> controllers =
-      controller_args.empty() ? fb::BuiltinControllerNames() : controller_args;
+      sel.controllers.empty() ? fb::BuiltinControllerNames() : sel.controllers;
+  for (auto it = extra.begin(); it != extra.end(); ++it) {
+    if (std::find(controllers.begin(), controllers.end(), it.key()) == controllers.end()) {
+      throw fb::InputError(sel.params_file.string() + ": /" + it.key() +
+                           ": not a selected controller");
+    }
+  }
+  // Every trace column a golden can hold for these controllers, to check the
+  // names in the cases' golden_tolerances.
+  std::vector<std::string> columns = {"f_ext_x", "f_ext_y", "f_ext_z", "m_ext_x", "m_ext_y",
+                                      "m_ext_z", "f_tool_x", "f_tool_y", "f_tool_z", "m_tool_x",
+                                      "m_tool_y", "m_tool_z", "tcp_x", "tcp_y", "tcp_z",
+                                      "e_kin_j", "p_ctrl_w", "w_ctrl_j", "screw_rise_m"};
+  for (const char* ch : {"bench", "plate", "head", "recess", "human"}) {
+    for (const char* axis : {"_x", "_y", "_z", "_peak"}) columns.push_back(std::string("f_") + ch + axis);
+  }
+  for (const std::string& c : controllers) {
+    for (const std::string& t : fb::MakeController(c, extra.value(c, nlohmann::json::object()),
+                                                   "--controller " + c)
+                                    ->TelemetryNames()) {
+      columns.push_back("ctl_" + t);
+    }
+  }
+  const std::vector<std::string> known_signals = fb::SelectGoldenSignals(columns);
   std::vector<fb::SuiteItem> items;
-  for (const fb::Scenario& s : scenarios) {
+  for (const auto& f : files) {
+    const fb::Scenario s = fb::LoadScenario(f, fb::BuiltinFaults(), settings.cell, settings.task);
+    fb::ValidateToleranceOverrides(s.golden_tolerances, known_signals, f.string() + ": ");
+    const std::string case_sha = FileSha256(f);
     for (const std::string& c : controllers) {
-      fb::SuiteItem item{s, MakeEntry(c), ControllerLabel(c)};
+      fb::SuiteItem item;
+      item.scenario = s;
+      item.controller = MakeEntry(c);
+      item.controller_label = ControllerLabel(c);
+      if (extra.contains(c)) item.controller.params = extra[c];
       nlohmann::json params = item.controller.params;
+      const std::string source = s.source.string() + ": /controller_overrides/" + c;
       if (auto it = s.controller_overrides.find(c); it != s.controller_overrides.end()) {
         params.merge_patch(it->second);
       }
-      fb::MakeController(c, params, s.source.string() + ": /controller_overrides/" + c);
+      fb::MakeController(c, params, source);  // validates name and parameters
+      item.promises = PromisesFor(c, params, source);
+      item.case_sha256 = case_sha;
+      item.params_sha256 = fb::Sha256Hex(params.dump());
       items.push_back(std::move(item));
     }
   }
+  return items;
+}
+
+fb::SuiteOptions Options(int jobs, const std::filesystem::path& out,
+                         const std::filesystem::path& golden, bool bless) {
+  fb::SuiteOptions o;
+  o.jobs = jobs;
+  o.out = out;
+  o.golden_dir = golden;
+  o.bless = bless;
+  o.iso_table = fb::DefaultIsoTablePath();
+  fb::IsoTable::Load(o.iso_table);  // bad table = bad input, before any run
+  // Pressure areas: the palm on the drill housing (CellParams), and the bit
+  // tip's 2.5 mm radius for anything the bit touches.
+  const double tip_cm2 = 3.14159265358979 * 0.25 * 0.25;
+  o.contact_area_cm2 = {{"human", fb::CellParams{}.hand_contact_area_cm2},
+                        {"plate", tip_cm2},
+                        {"bench", tip_cm2},
+                        {"head", tip_cm2},
+                        {"recess", tip_cm2}};
+  o.faultbench_version = FAULTBENCH_VERSION;
+  o.git_commit = FAULTBENCH_GIT_COMMIT;
+  o.bullet_version = FAULTBENCH_BULLET_VERSION;
+  o.compiler = FAULTBENCH_COMPILER;
+  return o;
+}
+
+int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int jobs,
+                    const std::filesystem::path& golden, bool bless) {
+  const fb::RunSettings settings;
+  const std::vector<fb::SuiteItem> items = BuildItems(sel, settings);
+  const fb::SuiteOptions options = Options(jobs, out, golden, bless);
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) throw fb::InputError(out.string() + ": cannot create output folder: " + ec.message());
@@ -140,11 +256,18 @@ int RunSuiteCommand(const std::vector<std::string>& case_args,
   signal(SIGINT, OnSigint);
   const auto start = std::chrono::steady_clock::now();
   const std::vector<nlohmann::json> records =
-      fb::RunSuite(items, jobs, out, Factory(), fb::BuiltinFaults(), settings, &g_interrupted);
+      fb::RunSuite(items, options, Factory(), fb::BuiltinFaults(), settings, &g_interrupted);
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  nlohmann::json header = {
+  const nlohmann::json header = {
       {"faultbench_version", FAULTBENCH_VERSION},
+      {"git_commit", FAULTBENCH_GIT_COMMIT},
+      {"bullet_version", FAULTBENCH_BULLET_VERSION},
+      {"compiler", FAULTBENCH_COMPILER},
+      {"iso_table", options.iso_table.string()},
+      {"iso_edition_note", fb::IsoTable::Load(options.iso_table).edition_note()},
+      {"golden_dir", golden.string()},
+      {"blessed", bless},
       {"jobs", jobs},
       {"wall_s", wall_s},
       {"control_dt_s", 1e-3},
@@ -152,32 +275,39 @@ int RunSuiteCommand(const std::vector<std::string>& case_args,
       {"interrupted", static_cast<bool>(g_interrupted)},
   };
   fb::WriteSuiteSummary(out, records, header);
+  {
+    std::ofstream junit(out / "junit.xml");
+    junit << fb::JunitXml(records, wall_s);
+  }
 
   int failed = 0, errors = 0;
   double simulated = 0.0;
-  std::printf("%-16s %-24s %-12s %9s %9s %9s %9s %7s\n", "case", "controller", "status",
+  std::printf("%-16s %-24s %-7s %9s %9s %9s %9s %7s\n", "case", "controller", "verdict",
               "F_loss", "Fext_loss", "F_push", "Fext_push", "wall_s");
   for (const nlohmann::json& r : records) {
-    const std::string status = r.at("status");
-    failed += status == "reflex_stop";
-    errors += status == "error";
+    const std::string verdict = r.at("verdict");
+    failed += verdict == "fail";
+    errors += verdict == "error";
     const nlohmann::json& m = r.at("metrics");
     auto metric = [&m](const char* k) { return m.is_null() ? std::string("-") : FormatMetric(m.at(k)); };
     if (r.contains("simulated_s")) simulated += r.at("simulated_s").get<double>();
-    std::printf("%-16s %-24s %-12s %9s %9s %9s %9s %7s\n", r.at("case").get<std::string>().c_str(),
-                r.at("controller").get<std::string>().c_str(), status.c_str(),
+    std::printf("%-16s %-24s %-7s %9s %9s %9s %9s %7s\n", r.at("case").get<std::string>().c_str(),
+                r.at("controller").get<std::string>().c_str(), verdict.c_str(),
                 metric("impact_force_contact_loss_n").c_str(),
                 metric("impact_f_ext_contact_loss_n").c_str(),
                 metric("impact_force_after_push_n").c_str(),
-                metric("impact_f_ext_after_push_n").c_str(),
-                r.contains("wall_s") ? FormatMetric(r.at("wall_s")).c_str() : "-");
-    if (status != "completed") {
-      std::printf("    %s\n", r.at("message").get<std::string>().c_str());
+                metric("impact_f_ext_after_push_n").c_str(), FormatMetric(r.at("wall_s")).c_str());
+    for (const auto& reason : r.at("reasons")) {
+      std::printf("    %s\n", reason.get<std::string>().c_str());
+    }
+    if (bless && r.contains("bless")) {
+      std::printf("    bless: %s\n", r.at("bless").get<std::string>().c_str());
     }
   }
-  std::printf("%zu runs, %.1f s simulated in %.1f s wall (%.1fx real time, --jobs %d); %s\n",
-              records.size(), simulated, wall_s, simulated / wall_s, jobs,
-              (out / "summary.json").c_str());
+  std::printf("%zu runs: %d fail, %d error; %.1f s simulated in %.1f s wall (%.1fx real time, "
+              "--jobs %d); %s, %s\n",
+              records.size(), failed, errors, simulated, wall_s, simulated / wall_s, jobs,
+              (out / "summary.json").c_str(), (out / "junit.xml").c_str());
   if (errors > 0 || g_interrupted) return kExitInternal;
   return failed > 0 ? kExitFail : kExitPass;
 }
@@ -215,18 +345,29 @@ int main(int argc, char** argv) {
   demo_cmd->add_option("--substeps", demo.physics_substeps, "physics steps per 1 ms tick")
       ->check(CLI::Range(1, 64));
 
-  std::vector<std::string> cases, controllers;
+  Selection sel;
   std::filesystem::path run_out = "out/suite";
+  std::filesystem::path golden_dir = fb::DataRoot() / "golden";
   int jobs = 1;
+  auto add_selectors = [&](CLI::App* cmd) {
+    cmd->add_option("--case", sel.cases, "case name or case file (repeatable; default: all shipped)");
+    cmd->add_option("--controller", sel.controllers,
+                    "built-in controller name or plugin .so path (repeatable; default: all "
+                    "built-in)");
+    cmd->add_option("--params", sel.params_file,
+                    "JSON file {\"<controller>\": {parameters}} applied before the case's "
+                    "overrides");
+    cmd->add_option("--golden", golden_dir, "golden folder");
+    cmd->add_option("--out", run_out, "output folder");
+    cmd->add_option("--jobs", jobs, "runs in parallel (processes)")->check(CLI::Range(1, 256));
+  };
   CLI::App* run_cmd = app.add_subcommand(
-      "run", "Run cases x controllers (default: the whole default suite) and write traces and "
-             "summaries");
-  run_cmd->add_option("--case", cases, "case name or case file (repeatable; default: all shipped)");
-  run_cmd->add_option("--controller", controllers,
-                      "built-in controller name or plugin .so path (repeatable; default: all "
-                      "built-in)");
-  run_cmd->add_option("--out", run_out, "output folder");
-  run_cmd->add_option("--jobs", jobs, "runs in parallel (processes)")->check(CLI::Range(1, 256));
+      "run", "Run cases x controllers (default: the whole default suite), check them against "
+             "ISO/TS 15066, the controllers' promises and the golden traces");
+  add_selectors(run_cmd);
+  CLI::App* bless_cmd = app.add_subcommand(
+      "bless", "Run the selection and write its golden traces (prints what changed per run)");
+  add_selectors(bless_cmd);
 
   std::filesystem::path check_file;
   CLI::App* check_cmd =
@@ -243,7 +384,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (*demo_cmd) return RunDemoCommand(demo, demo_out);
-    if (*run_cmd) return RunSuiteCommand(cases, controllers, run_out, jobs);
+    if (*run_cmd) return RunSuiteCommand(sel, run_out, jobs, golden_dir, false);
+    if (*bless_cmd) return RunSuiteCommand(sel, run_out, jobs, golden_dir, true);
     if (*list_cmd) return ListCommand();
     if (*check_cmd) {
       const fb::Scenario s =

@@ -124,8 +124,13 @@ RunMetrics ComputeMetrics(const Trace& t, const TaskEvents& events) {
   for (size_t r = 0; r < rows; ++r) m.peak_f_ext_n = std::max(m.peak_f_ext_n, Norm3(t, r, f_ext));
   if (t.HasColumn("ctl_u_spring_j")) {
     const size_t kin = t.ColumnIndex("e_kin_j"), u = t.ColumnIndex("ctl_u_spring_j");
+    // Same instant for both terms: the kinetic energy at the start of tick r
+    // (end of tick r-1; the run starts at rest) and the potential the
+    // controller reports for tick r.
     double e = -INFINITY;
-    for (size_t r = 0; r < rows; ++r) e = std::max(e, t.at(r, kin) + t.at(r, u));
+    for (size_t r = 0; r < rows; ++r) {
+      e = std::max(e, (r == 0 ? 0.0 : t.at(r - 1, kin)) + t.at(r, u));
+    }
     m.max_e_total_j = e;
   }
   m.max_e_total_reported_j = ColumnMax(t, "ctl_e_total_j");

@@ -42,20 +42,23 @@ nlohmann::json ErrorRecord(const SuiteItem& item, const std::string& message) {
           {"controller", item.controller_label},
           {"status", "error"},
           {"message", message},
+          {"verdict", "error"},
+          {"reasons", {"run error: " + message}},
+          {"wall_s", 0.0},
           {"trace_sha256", nullptr},
           {"metrics", nullptr}};
 }
 
 // Child: run, write files, exit. Never returns.
 [[noreturn]] void RunChild(const SuiteItem& item, const std::filesystem::path& folder,
-                           const ControllerFactory& make_controller, const FaultRegistry& faults,
-                           const RunSettings& settings) {
+                           const SuiteOptions& options, const ControllerFactory& make_controller,
+                           const FaultRegistry& faults, const RunSettings& settings) {
   int code = 0;
   try {
     RunRecord record = RunCase(item.scenario, item.controller, make_controller, faults, settings);
     record.controller = item.controller_label;
     const std::string sha = record.outcome.trace.WriteCsv(folder / "trace.csv");
-    WriteJsonFile(folder / "summary.json", RunRecordToJson(record, sha, "trace.csv"));
+    WriteJsonFile(folder / "summary.json", EvaluateRun(item, record, sha, options, settings));
   } catch (const std::exception& e) {
     // Bad input was checked before the suite started; anything here is a
     // failure of this run, recorded as its error.
@@ -111,11 +114,100 @@ nlohmann::json RunRecordToJson(const RunRecord& r, const std::string& trace_sha2
   };
 }
 
-std::vector<nlohmann::json> RunSuite(const std::vector<SuiteItem>& items, int jobs,
-                                     const std::filesystem::path& out,
+nlohmann::json EvaluateRun(const SuiteItem& item, const RunRecord& record,
+                           const std::string& trace_sha256, const SuiteOptions& options,
+                           const RunSettings& settings) {
+  nlohmann::json json = RunRecordToJson(record, trace_sha256, "trace.csv");
+  const bool errored = record.outcome.status == RunOutcome::Status::kError;
+  const Trace& trace = record.outcome.trace;
+  // Safety checks (independent of the golden).
+  std::vector<CheckResult> checks;
+  nlohmann::json notes = nlohmann::json::array();
+  if (trace.num_rows() > 0) {
+    const IsoTable iso = IsoTable::Load(options.iso_table);
+    SafetyInputs inputs{trace, item.scenario.regions, iso, options.contact_area_cm2,
+                        record.outcome.violation, item.promises};
+    const SafetyReport report = EvaluateSafety(inputs);
+    checks = report.checks;
+    for (const std::string& n : report.notes) notes.push_back(n);
+  }
+  nlohmann::json checks_json = nlohmann::json::array();
+  for (const CheckResult& c : checks) checks_json.push_back(c.ToJson());
+  json["checks"] = checks_json;
+  json["notes"] = notes;
+  // Golden: compare, or write it when blessing.
+  GoldenMetadata meta;
+  meta.case_name = item.scenario.name;
+  meta.controller = item.controller_label;
+  meta.faultbench_version = options.faultbench_version;
+  meta.git_commit = options.git_commit;
+  meta.bullet_version = options.bullet_version;
+  meta.compiler = options.compiler;
+  meta.control_dt_s = 1e-3;
+  meta.physics_substeps = settings.physics_substeps;
+  meta.case_sha256 = item.case_sha256;
+  meta.controller_params_sha256 = item.params_sha256;
+  meta.trace_rows = trace.num_rows();
+  const std::filesystem::path golden_file =
+      GoldenPath(options.golden_dir, item.scenario.name, item.controller_label);
+  bool golden_passed = true;
+  std::vector<std::string> golden_failures;
+  if (errored || trace.num_rows() == 0) {
+    json["golden"] = nullptr;
+  } else if (options.bless) {
+    std::string ignored;
+    const std::optional<Golden> before = ReadGolden(golden_file, &ignored);
+    const Golden after = MakeGolden(trace, json["metrics"], meta, item.scenario.golden_tolerances);
+    WriteGolden(golden_file, after);
+    std::filesystem::remove(UnapprovedPath(options.golden_dir, item.scenario.name,
+                                           item.controller_label));
+    json["golden"] = {{"file", golden_file.string()}, {"blessed", true}};
+    json["bless"] = DescribeBlessChange(before, after);
+  } else {
+    std::string error;
+    const std::optional<Golden> golden = ReadGolden(golden_file, &error);
+    GoldenComparison comparison;
+    if (!golden) {
+      comparison.pass = false;
+      comparison.failures = {error};
+    } else {
+      comparison =
+          CompareToGolden(*golden, trace, json["metrics"], meta, item.scenario.golden_tolerances);
+    }
+    golden_passed = comparison.pass;
+    golden_failures = comparison.failures;
+    nlohmann::json g = comparison.ToJson();
+    g["file"] = golden_file.string();
+    if (!comparison.pass && golden) {
+      // The new trace's golden beside the approved one, for review.
+      const std::filesystem::path unapproved =
+          UnapprovedPath(options.golden_dir, item.scenario.name, item.controller_label);
+      WriteGolden(unapproved, MakeGolden(trace, json["metrics"], meta,
+                                         item.scenario.golden_tolerances));
+      g["unapproved"] = unapproved.string();
+    }
+    json["golden"] = g;
+  }
+  std::vector<std::string> expected;
+  if (auto it = item.scenario.expected_failures.find(item.controller.name);
+      it != item.scenario.expected_failures.end()) {
+    expected = it->second;
+  }
+  const VerdictResult verdict = DecideVerdict(errored, record.outcome.message, checks, expected,
+                                              golden_passed, golden_failures);
+  json["verdict"] = VerdictName(verdict.verdict);
+  json["reasons"] = verdict.reasons;
+  json["expected_failures"] = expected;
+  return json;
+}
+
+std::vector<nlohmann::json> RunSuite(const std::vector<SuiteItem>& items,
+                                     const SuiteOptions& options,
                                      const ControllerFactory& make_controller,
                                      const FaultRegistry& faults, const RunSettings& settings,
                                      const volatile bool* interrupted) {
+  const int jobs = options.jobs;
+  const std::filesystem::path& out = options.out;
   FB_CHECK(jobs >= 1, "jobs must be >= 1");
   std::vector<nlohmann::json> records(items.size());
   std::vector<bool> done(items.size(), false);
@@ -155,7 +247,7 @@ std::vector<nlohmann::json> RunSuite(const std::vector<SuiteItem>& items, int jo
       FB_CHECK(pid >= 0, "fork failed: " << std::strerror(errno));
       if (pid == 0) {
         signal(SIGINT, SIG_DFL);
-        RunChild(items[next], folder, make_controller, faults, settings);
+        RunChild(items[next], folder, options, make_controller, faults, settings);
       }
       running[pid] = next++;
     }

@@ -31,12 +31,14 @@ Vector7 JointFriction::Torque(const Vector7& dq) const {
   return tau;
 }
 
-std::filesystem::path DefaultUrdfPath() {
+std::filesystem::path DataRoot() {
   if (const char* dir = std::getenv("FAULTBENCH_DATA_DIR"); dir != nullptr && *dir != '\0') {
-    return std::filesystem::path(dir) / "urdf" / "panda_drill.urdf";
+    return dir;
   }
-  return std::filesystem::path(FAULTBENCH_DATA_DIR) / "urdf" / "panda_drill.urdf";
+  return FAULTBENCH_DATA_DIR;
 }
+
+std::filesystem::path DefaultUrdfPath() { return DataRoot() / "urdf" / "panda_drill.urdf"; }
 
 World::World(const WorldConfig& config)
     : config_(config),

@@ -54,8 +54,9 @@ struct RunMetrics {
   std::optional<double> peak_human_force_n;
   /// Peak |f_ext| estimate over the run, N.
   double peak_f_ext_n = 0.0;
-  /// Max of bench-side kinetic energy plus the controller's reported spring
-  /// potential, J; and the max of the controller's own E_total, J.
+  /// Max of bench-side kinetic energy (at the start of each tick) plus the
+  /// controller's reported spring potential for that tick, J; and the max of
+  /// the controller's own E_total, J.
   std::optional<double> max_e_total_j;
   std::optional<double> max_e_total_reported_j;
   /// Work of the controller's torque over the run, from the physics, J.

@@ -10,7 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "faultbench/golden.h"
 #include "faultbench/runner.h"
+#include "faultbench/safety.h"
 
 namespace faultbench {
 
@@ -20,6 +22,28 @@ struct SuiteItem {
   ControllerEntry controller;
   /// Folder name of the controller (its name, or a plugin's file stem).
   std::string controller_label;
+  /// What the controller promises about its energy (checked on the physics).
+  ControllerPromises promises;
+  /// SHA-256 of the case file's bytes and of the controller's parameters
+  /// (merged with the case's overrides), for the golden's metadata.
+  std::string case_sha256;
+  std::string params_sha256;
+};
+
+/// How the suite judges its runs.
+struct SuiteOptions {
+  int jobs = 1;
+  std::filesystem::path out;
+  /// Golden folder; runs are compared with GoldenPath(golden_dir, ...).
+  std::filesystem::path golden_dir;
+  /// Write goldens instead of comparing (the `bless` command).
+  bool bless = false;
+  /// The ISO/TS 15066 table the checks use.
+  std::filesystem::path iso_table;
+  /// Contact area per channel for pressures, cm².
+  std::map<std::string, double> contact_area_cm2;
+  /// Provenance for golden metadata.
+  std::string faultbench_version, git_commit, bullet_version, compiler;
 };
 
 /// Folder of a run's files below the output folder: <case>/<controller>.
@@ -36,11 +60,18 @@ nlohmann::json RunRecordToJson(const RunRecord& record, const std::string& trace
 /// exit code. If `interrupted` turns true (SIGINT), no new run starts, the
 /// running ones are stopped, and records are returned for those completed
 /// (the others are marked `error: interrupted`).
-std::vector<nlohmann::json> RunSuite(const std::vector<SuiteItem>& items, int jobs,
-                                     const std::filesystem::path& out,
+std::vector<nlohmann::json> RunSuite(const std::vector<SuiteItem>& items,
+                                     const SuiteOptions& options,
                                      const ControllerFactory& make_controller,
                                      const FaultRegistry& faults, const RunSettings& settings,
                                      const volatile bool* interrupted);
+
+/// Judges one finished run: safety checks, golden comparison (or bless),
+/// verdict. Returns the run's JSON record with "verdict", "reasons",
+/// "checks", "notes", "golden" (and "bless" when blessing).
+nlohmann::json EvaluateRun(const SuiteItem& item, const RunRecord& record,
+                           const std::string& trace_sha256, const SuiteOptions& options,
+                           const RunSettings& settings);
 
 /// Writes `records` as OUT/summary.json (atomically: temp file + rename).
 void WriteSuiteSummary(const std::filesystem::path& out, const std::vector<nlohmann::json>& records,

@@ -172,6 +172,10 @@ class World {
   long long tick_ = 0;
 };
 
+/// Root of the bench's data (URDF, ISO table, cases, goldens): the source
+/// tree, or $FAULTBENCH_DATA_DIR when set.
+std::filesystem::path DataRoot();
+
 /// Path of the repository's Panda + drill URDF.
 std::filesystem::path DefaultUrdfPath();
 

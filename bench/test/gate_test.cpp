@@ -1,0 +1,223 @@
+// The CI gate end to end, through the `faultbench` binary: golden mismatches,
+// a missing golden, a changed controller, a typo in a case, a crashing or
+// NaN controller, determinism across --jobs, and SIGINT keeping results.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int exit_code = -1;
+  std::string output;
+};
+
+fs::path Scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("faultbench_gate_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+Result Cli(const std::string& args, const fs::path& log) {
+  const std::string command = std::string(FAULTBENCH_CLI) + " " + args + " >" + log.string() + " 2>&1";
+  const int status = std::system(command.c_str());
+  Result r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  r.output = text.str();
+  return r;
+}
+
+nlohmann::json ReadJson(const fs::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+std::string Reasons(const nlohmann::json& summary) {
+  std::string all;
+  for (const auto& run : summary.at("runs")) {
+    for (const auto& r : run.at("reasons")) all += r.get<std::string>() + "\n";
+  }
+  return all;
+}
+
+// Blesses nominal x cartesian_impedance into `golden`, returns the golden file.
+fs::path BlessNominal(const fs::path& dir) {
+  const Result r = Cli("bless --case nominal --controller cartesian_impedance --golden " +
+                           (dir / "golden").string() + " --out " + (dir / "bless").string(),
+                       dir / "bless.log");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  return dir / "golden" / "nominal" / "cartesian_impedance.golden";
+}
+
+std::string RunNominal(const fs::path& dir, const std::string& extra, int expected_exit) {
+  const Result r = Cli("run --case nominal --controller cartesian_impedance --golden " +
+                           (dir / "golden").string() + " --out " + (dir / "run").string() + " " +
+                           extra,
+                       dir / "run.log");
+  EXPECT_EQ(r.exit_code, expected_exit) << r.output;
+  EXPECT_TRUE(fs::exists(dir / "run" / "summary.json"));
+  EXPECT_TRUE(fs::exists(dir / "run" / "junit.xml"));
+  return Reasons(ReadJson(dir / "run" / "summary.json"));
+}
+
+TEST(Gate, FreshGoldenPassesAndAForceScaledBy12Fails) {
+  const fs::path dir = Scratch("scaled");
+  const fs::path golden = BlessNominal(dir);
+  EXPECT_EQ(RunNominal(dir, "", 0), "");
+  // Scale the envelope of one force signal (f_tool_z) by 1.2 in the file.
+  std::ifstream in(golden);
+  std::stringstream out;
+  std::string line;
+  std::vector<size_t> columns;
+  bool in_csv = false;
+  while (std::getline(in, line)) {
+    if (!in_csv && line.rfind("t_s,", 0) == 0) {
+      in_csv = true;
+      std::stringstream header(line);
+      std::string name;
+      for (size_t i = 0; std::getline(header, name, ','); ++i) {
+        if (name == "f_tool_z_min" || name == "f_tool_z_max") columns.push_back(i);
+      }
+      out << line << "\n";
+      continue;
+    }
+    if (in_csv) {
+      std::stringstream row(line);
+      std::string cell;
+      std::vector<std::string> cells;
+      while (std::getline(row, cell, ',')) cells.push_back(cell);
+      for (size_t c : columns) {
+        char buffer[64];
+        std::snprintf(buffer, sizeof(buffer), "%.7g", 1.2 * std::stod(cells[c]));
+        cells[c] = buffer;
+      }
+      for (size_t i = 0; i < cells.size(); ++i) out << (i ? "," : "") << cells[i];
+      out << "\n";
+    } else {
+      out << line << "\n";
+    }
+  }
+  ASSERT_EQ(columns.size(), 2u);
+  in.close();
+  std::ofstream(golden) << out.str();
+  const std::string reasons = RunNominal(dir, "", 1);
+  EXPECT_NE(reasons.find("f_tool_z"), std::string::npos) << reasons;
+  EXPECT_NE(reasons.find("leaves its band first at t ="), std::string::npos) << reasons;
+  // The run's own golden is written beside the approved one for review.
+  EXPECT_TRUE(fs::exists(dir / "golden" / "nominal" / "cartesian_impedance.unapproved.golden"));
+}
+
+TEST(Gate, DeletedGoldenFails) {
+  const fs::path dir = Scratch("deleted");
+  fs::remove(BlessNominal(dir));
+  const std::string reasons = RunNominal(dir, "", 1);
+  EXPECT_NE(reasons.find("no golden file"), std::string::npos) << reasons;
+}
+
+TEST(Gate, ControllerWithDoubledStiffnessFailsAgainstTheStockGolden) {
+  const fs::path dir = Scratch("stiffness");
+  BlessNominal(dir);
+  std::ofstream(dir / "params.json")
+      << R"({"cartesian_impedance": {"stiffness_translational_n_per_m": 1800}})";
+  const std::string reasons = RunNominal(dir, "--params " + (dir / "params.json").string(), 1);
+  EXPECT_NE(reasons.find("controller_params_sha256"), std::string::npos) << reasons;
+}
+
+TEST(Gate, TypoInACaseKeyExitsTwoNamingTheKey) {
+  const fs::path dir = Scratch("typo");
+  std::ifstream in(fs::path(FAULTBENCH_SOURCE_DIR) / "faults/cases/nominal.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string c = text.str();
+  c.replace(c.find("\"duration_s\""), 12, "\"duration_sec\"");
+  std::ofstream(dir / "typo.json") << c;
+  const Result r = Cli("run --case " + (dir / "typo.json").string() + " --out " +
+                           (dir / "out").string(),
+                       dir / "log");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("duration_sec"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));  // nothing ran
+}
+
+TEST(Gate, NanControllerIsAnErrorVerdictAndTheOtherRunsGoOn) {
+  const fs::path dir = Scratch("nan");
+  const Result r = Cli(std::string("run --case nominal --controller ") + FAULTBENCH_NAN_PLUGIN +
+                           " --controller cartesian_impedance --golden " +
+                           (dir / "golden").string() + " --out " + (dir / "out").string(),
+                       dir / "log");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  const nlohmann::json summary = ReadJson(dir / "out" / "summary.json");
+  ASSERT_EQ(summary.at("runs").size(), 2u);
+  EXPECT_EQ(summary["runs"][0]["verdict"], "error");
+  EXPECT_NE(summary["runs"][0]["reasons"][0].get<std::string>().find("non-finite"),
+            std::string::npos)
+      << summary["runs"][0];
+  // The second run went on (and fails only for want of a golden here).
+  EXPECT_EQ(summary["runs"][1]["status"], "completed");
+}
+
+TEST(Gate, TracesAreBitIdenticalWithOneOrTwoJobs) {
+  const fs::path dir = Scratch("jobs");
+  const std::string sel =
+      "--case nominal --case broken_shaft --controller cartesian_impedance --controller "
+      "hybrid_force_impedance --golden " + (dir / "none").string();
+  Cli("run " + sel + " --jobs 1 --out " + (dir / "j1").string(), dir / "j1.log");
+  Cli("run " + sel + " --jobs 2 --out " + (dir / "j2").string(), dir / "j2.log");
+  const nlohmann::json a = ReadJson(dir / "j1" / "summary.json");
+  const nlohmann::json b = ReadJson(dir / "j2" / "summary.json");
+  ASSERT_EQ(a.at("runs").size(), 4u);
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(a["runs"][i]["trace_sha256"], b["runs"][i]["trace_sha256"]) << i;
+    EXPECT_TRUE(a["runs"][i]["trace_sha256"].is_string());
+  }
+}
+
+TEST(Gate, SigintKeepsTheCompletedRunsInSummaryAndJunit) {
+  const fs::path dir = Scratch("sigint");
+  const fs::path out = dir / "out";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string golden = (dir / "none").string(), out_s = out.string();
+    freopen((dir / "log").c_str(), "w", stdout);
+    execl(FAULTBENCH_CLI, FAULTBENCH_CLI, "run", "--case", "nominal", "--case", "broken_shaft",
+          "--case", "human_push", "--controller", "cartesian_impedance", "--golden",
+          golden.c_str(), "--out", out_s.c_str(), "--jobs", "1", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait until the first run has finished, then interrupt.
+  const fs::path first = out / "nominal" / "cartesian_impedance" / "summary.json";
+  for (int i = 0; i < 600 && !fs::exists(first); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_TRUE(fs::exists(first));
+  kill(pid, SIGINT);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 3);
+  const nlohmann::json summary = ReadJson(out / "summary.json");
+  EXPECT_TRUE(summary.at("interrupted").get<bool>());
+  ASSERT_EQ(summary.at("runs").size(), 3u);
+  EXPECT_EQ(summary["runs"][0]["status"], "completed");  // kept
+  EXPECT_EQ(summary["runs"][2]["verdict"], "error");      // never ran
+  EXPECT_TRUE(fs::exists(out / "junit.xml"));
+}
+
+}  // namespace
