@@ -146,9 +146,22 @@ struct Selection {
   std::filesystem::path params_file;
 };
 
+// A run that cannot start because its input is bad: recorded with an
+// `error` verdict and the message; nothing runs on it, the others go on.
+nlohmann::json InputErrorRecord(const std::string& case_name, const std::string& controller,
+                                const std::string& message) {
+  return {{"case", case_name},        {"controller", controller},
+          {"status", "error"},        {"message", message},
+          {"verdict", "error"},       {"reasons", {"bad input: " + message}},
+          {"input_error", true},      {"wall_s", 0.0},
+          {"trace_sha256", nullptr},  {"metrics", nullptr}};
+}
+
 // Builds every run of a selection, validating everything (cases, controller
-// names and parameters) before anything runs.
-std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSettings& settings) {
+// names and parameters) before anything runs. Bad cases or controllers
+// become error records in `input_errors` instead of runs.
+std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSettings& settings,
+                                      std::vector<nlohmann::json>* input_errors) {
   std::vector<std::filesystem::path> files;
   if (sel.cases.empty()) {
     files = fb::DefaultCaseFiles();
@@ -187,19 +200,31 @@ std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSetting
     for (const char* axis : {"_x", "_y", "_z", "_peak"}) columns.push_back(std::string("f_") + ch + axis);
   }
   for (const std::string& c : controllers) {
-    for (const std::string& t : fb::MakeController(c, extra.value(c, nlohmann::json::object()),
-                                                   "--controller " + c)
-                                    ->TelemetryNames()) {
-      columns.push_back("ctl_" + t);
+    try {
+      for (const std::string& t : fb::MakeController(c, extra.value(c, nlohmann::json::object()),
+                                                     "--controller " + c)
+                                      ->TelemetryNames()) {
+        columns.push_back("ctl_" + t);
+      }
+    } catch (const fb::InputError&) {
+      // Reported per run below.
     }
   }
   const std::vector<std::string> known_signals = fb::SelectGoldenSignals(columns);
   std::vector<fb::SuiteItem> items;
   for (const auto& f : files) {
-    const fb::Scenario s = fb::LoadScenario(f, fb::BuiltinFaults(), settings.cell, settings.task);
-    fb::ValidateToleranceOverrides(s.golden_tolerances, known_signals, f.string() + ": ");
+    fb::Scenario s;
+    try {
+      s = fb::LoadScenario(f, fb::BuiltinFaults(), settings.cell, settings.task);
+      fb::ValidateToleranceOverrides(s.golden_tolerances, known_signals, f.string() + ": ");
+    } catch (const fb::InputError& e) {
+      for (const std::string& c : controllers) {
+        input_errors->push_back(InputErrorRecord(f.stem().string(), ControllerLabel(c), e.what()));
+      }
+      continue;
+    }
     const std::string case_sha = FileSha256(f);
-    for (const std::string& c : controllers) {
+    for (const std::string& c : controllers) try {
       fb::SuiteItem item;
       item.scenario = s;
       item.controller = MakeEntry(c);
@@ -215,6 +240,8 @@ std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSetting
       item.case_sha256 = case_sha;
       item.params_sha256 = fb::Sha256Hex(params.dump());
       items.push_back(std::move(item));
+    } catch (const fb::InputError& e) {
+      input_errors->push_back(InputErrorRecord(s.name, ControllerLabel(c), e.what()));
     }
   }
   return items;
@@ -247,7 +274,11 @@ fb::SuiteOptions Options(int jobs, const std::filesystem::path& out,
 int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int jobs,
                     const std::filesystem::path& golden, bool bless) {
   const fb::RunSettings settings;
-  const std::vector<fb::SuiteItem> items = BuildItems(sel, settings);
+  std::vector<nlohmann::json> input_errors;
+  const std::vector<fb::SuiteItem> items = BuildItems(sel, settings, &input_errors);
+  for (const nlohmann::json& e : input_errors) {
+    std::cerr << "faultbench: error: " << e.at("message").get<std::string>() << "\n";
+  }
   const fb::SuiteOptions options = Options(jobs, out, golden, bless);
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
@@ -255,8 +286,9 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
 
   signal(SIGINT, OnSigint);
   const auto start = std::chrono::steady_clock::now();
-  const std::vector<nlohmann::json> records =
+  std::vector<nlohmann::json> records =
       fb::RunSuite(items, options, Factory(), fb::BuiltinFaults(), settings, &g_interrupted);
+  records.insert(records.begin(), input_errors.begin(), input_errors.end());
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const nlohmann::json header = {
@@ -308,6 +340,7 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
               "--jobs %d); %s, %s\n",
               records.size(), failed, errors, simulated, wall_s, simulated / wall_s, jobs,
               (out / "summary.json").c_str(), (out / "junit.xml").c_str());
+  if (!input_errors.empty()) return kExitBadInput;
   if (errors > 0 || g_interrupted) return kExitInternal;
   return failed > 0 ? kExitFail : kExitPass;
 }

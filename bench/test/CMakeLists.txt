@@ -18,5 +18,6 @@ faultbench_add_test(safety_test SOURCES safety_test.cpp LIBS faultbench::core)
 faultbench_add_test(junit_test SOURCES junit_test.cpp LIBS faultbench::core)
 faultbench_add_test(gate_test SOURCES gate_test.cpp LIBS nlohmann_json::nlohmann_json TIMEOUT 900)
 target_compile_definitions(gate_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>"
-  FAULTBENCH_NAN_PLUGIN="$<TARGET_FILE:fb_test_plugin_nan_torque>")
-add_dependencies(gate_test faultbench fb_test_plugin_nan_torque)
+  FAULTBENCH_NAN_PLUGIN="$<TARGET_FILE:fb_test_plugin_nan_torque>"
+  FAULTBENCH_WRONG_ABI_PLUGIN="$<TARGET_FILE:fb_test_plugin_wrong_abi>")
+add_dependencies(gate_test faultbench fb_test_plugin_nan_torque fb_test_plugin_wrong_abi)

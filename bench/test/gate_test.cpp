@@ -152,7 +152,38 @@ TEST(Gate, TypoInACaseKeyExitsTwoNamingTheKey) {
                        dir / "log");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("duration_sec"), std::string::npos) << r.output;
-  EXPECT_FALSE(fs::exists(dir / "out" / "summary.json"));  // nothing ran
+  // Nothing ran on it: its runs are error records naming the key.
+  const nlohmann::json summary = ReadJson(dir / "out" / "summary.json");
+  ASSERT_EQ(summary.at("runs").size(), 3u);
+  for (const auto& run : summary["runs"]) {
+    EXPECT_EQ(run["verdict"], "error");
+    EXPECT_NE(run["message"].get<std::string>().find("duration_sec"), std::string::npos);
+    EXPECT_TRUE(run["trace_sha256"].is_null());
+  }
+}
+
+TEST(Gate, BadInputEndsOnlyItsRunsAndTheOthersGoOn) {
+  // An unknown controller and a plugin with the wrong ABI version next to a
+  // good controller: the bad ones are error records (exit 2), the good run
+  // completes and is kept.
+  const fs::path dir = Scratch("bad_input");
+  const Result r = Cli(std::string("run --case nominal --controller no_such_controller ") +
+                           "--controller " + FAULTBENCH_WRONG_ABI_PLUGIN +
+                           " --controller cartesian_impedance --golden " +
+                           (dir / "golden").string() + " --out " + (dir / "out").string(),
+                       dir / "log");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  const nlohmann::json summary = ReadJson(dir / "out" / "summary.json");
+  ASSERT_EQ(summary.at("runs").size(), 3u);
+  std::string messages;
+  int completed = 0;
+  for (const auto& run : summary["runs"]) {
+    messages += run["message"].get<std::string>() + "\n";
+    completed += run["status"] == "completed";
+  }
+  EXPECT_EQ(completed, 1);
+  EXPECT_NE(messages.find("no_such_controller"), std::string::npos) << messages;
+  EXPECT_NE(messages.find("ABI"), std::string::npos) << messages;
 }
 
 TEST(Gate, NanControllerIsAnErrorVerdictAndTheOtherRunsGoOn) {
