@@ -1,8 +1,8 @@
 # Compiler flags for every faultbench target.
 #
 # Determinism: -ffp-contract=off forbids fused multiply-adds that the compiler
-# could otherwise choose differently per build; no -march=native, no
-# -ffast-math (BULLET-NOTES §5). Bullet's float64 .so is plain SSE2 code.
+# could otherwise choose differently per build; no CPU-specific tuning and no
+# fast-math relaxations (BULLET-NOTES §5). Bullet's float64 .so is plain SSE2 code.
 add_compile_options(-ffp-contract=off)
 
 add_library(faultbench_warnings INTERFACE)

@@ -8,29 +8,19 @@
 
 #include <gtest/gtest.h>
 
+#include "cli_process.h"
+
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string output;
-};
+using Result = faultbench::testing::CliResult;
 
+// One log per test, so that tests running in parallel do not share it.
 Result RunCli(const std::string& args) {
-  // One log per test, so that tests running in parallel do not share it.
   const auto log = std::filesystem::temp_directory_path() /
                    ("faultbench_cli_" +
                     std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
                     ".log");
-  const std::string command = std::string(FAULTBENCH_CLI) + " " + args + " >" + log.string() +
-                              " 2>&1";
-  const int status = std::system(command.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  r.output = text.str();
-  return r;
+  return faultbench::testing::RunFaultbench(args, log);
 }
 
 TEST(Cli, DemoWritesTraceAndExitsZero) {

@@ -15,14 +15,13 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_process.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int exit_code = -1;
-  std::string output;
-};
+using Result = faultbench::testing::CliResult;
 
 fs::path Scratch(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("faultbench_gate_" + name);
@@ -32,15 +31,7 @@ fs::path Scratch(const std::string& name) {
 }
 
 Result Cli(const std::string& args, const fs::path& log) {
-  const std::string command = std::string(FAULTBENCH_CLI) + " " + args + " >" + log.string() + " 2>&1";
-  const int status = std::system(command.c_str());
-  Result r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  r.output = text.str();
-  return r;
+  return faultbench::testing::RunFaultbench(args, log);
 }
 
 nlohmann::json ReadJson(const fs::path& file) {

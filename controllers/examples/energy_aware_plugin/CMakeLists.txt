@@ -6,7 +6,7 @@
 #
 # In-tree it is added from controllers/CMakeLists.txt. In another repository
 # the same file works once faultbench is installed (find_package below);
-# keep -ffp-contract=off and avoid -march=native/-ffast-math there too.
+# keep -ffp-contract=off and no CPU-specific or fast-math flags there too.
 cmake_minimum_required(VERSION 3.25)
 project(faultbench_energy_aware_plugin LANGUAGES CXX)
 
