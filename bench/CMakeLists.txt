@@ -25,6 +25,7 @@ add_library(faultbench_core
   src/world.cpp
 )
 add_library(faultbench::core ALIAS faultbench_core)
+set_target_properties(faultbench_core PROPERTIES EXPORT_NAME core)
 target_compile_features(faultbench_core PUBLIC cxx_std_20)
 target_include_directories(faultbench_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -37,6 +38,7 @@ target_compile_definitions(faultbench_core PRIVATE
 
 # The command-line tool: a thin main over the library.
 add_executable(faultbench cli/main.cpp)
+set_target_properties(faultbench PROPERTIES EXPORT_NAME cli)
 target_link_libraries(faultbench PRIVATE faultbench::core faultbench::controllers faultbench::faults
                       CLI11::CLI11 faultbench_warnings)
 # Provenance written into golden files and summaries.

@@ -1,1 +1,32 @@
-# install/export rules: added once the library has its public targets
+# Install and export, so that another project (a controller's own repository)
+# can find_package(faultbench): the libraries, headers, the `faultbench`
+# program (faultbench::cli), its data under share/faultbench (laid out like
+# the source tree, which DataRoot() finds), and faultbench_add_gate_tests().
+include(CMakePackageConfigHelpers)
+
+install(TARGETS faultbench_core faultbench_controllers faultbench_faults faultbench_warnings
+                faultbench_urdfdom faultbench_kdl faultbench
+        EXPORT faultbenchTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY bench/include/ controllers/include/ faults/include/
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(FB_SHARE ${CMAKE_INSTALL_DATADIR}/faultbench)
+install(FILES urdf/panda_drill.urdf DESTINATION ${FB_SHARE}/urdf)
+install(DIRECTORY faults/cases/ DESTINATION ${FB_SHARE}/faults/cases)
+install(FILES bench/data/iso_ts_15066.json DESTINATION ${FB_SHARE}/bench/data)
+install(DIRECTORY golden/ DESTINATION ${FB_SHARE}/golden
+        FILES_MATCHING PATTERN "*.golden" PATTERN "*.unapproved.golden" EXCLUDE)
+
+set(FB_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/faultbench)
+install(EXPORT faultbenchTargets NAMESPACE faultbench:: DESTINATION ${FB_CMAKE_DIR})
+configure_package_config_file(cmake/faultbenchConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/faultbenchConfig.cmake INSTALL_DESTINATION ${FB_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/faultbenchConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/faultbenchConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/faultbenchConfigVersion.cmake
+              cmake/FaultbenchGate.cmake
+        DESTINATION ${FB_CMAKE_DIR})

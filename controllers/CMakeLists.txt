@@ -16,6 +16,7 @@ add_library(faultbench_controllers
   src/plugin_loader.cpp
 )
 add_library(faultbench::controllers ALIAS faultbench_controllers)
+set_target_properties(faultbench_controllers PROPERTIES EXPORT_NAME controllers)
 target_compile_features(faultbench_controllers PUBLIC cxx_std_20)
 target_include_directories(faultbench_controllers PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

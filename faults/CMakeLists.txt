@@ -13,6 +13,7 @@ add_library(faultbench_faults
   src/timeline.cpp
 )
 add_library(faultbench::faults ALIAS faultbench_faults)
+set_target_properties(faultbench_faults PROPERTIES EXPORT_NAME faults)
 target_compile_features(faultbench_faults PUBLIC cxx_std_20)
 target_include_directories(faultbench_faults PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -21,8 +22,7 @@ target_link_libraries(faultbench_faults
   PUBLIC faultbench::core nlohmann_json::nlohmann_json
   PRIVATE faultbench_warnings)
 # DefaultCaseFiles() resolves the shipped cases in the source tree.
-target_compile_definitions(faultbench_faults PRIVATE
-  FAULTBENCH_CASES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/cases")
+target_compile_definitions(faultbench_faults PRIVATE)
 
 if(FAULTBENCH_BUILD_TESTS)
   add_subdirectory(test)

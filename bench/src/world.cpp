@@ -35,6 +35,14 @@ std::filesystem::path DataRoot() {
   if (const char* dir = std::getenv("FAULTBENCH_DATA_DIR"); dir != nullptr && *dir != '\0') {
     return dir;
   }
+  // An installed program finds its data in <prefix>/share/faultbench, laid
+  // out like the source tree; a program in the build tree uses the sources.
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed = exe.parent_path().parent_path() / "share" / "faultbench";
+    if (std::filesystem::exists(installed / "urdf" / "panda_drill.urdf", ec)) return installed;
+  }
   return FAULTBENCH_DATA_DIR;
 }
 

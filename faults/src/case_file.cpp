@@ -1,5 +1,7 @@
 #include "faultbench/case_file.h"
 
+#include "faultbench/world.h"
+
 #include <algorithm>
 #include <fstream>
 #include <map>
@@ -296,7 +298,7 @@ Scenario LoadScenario(const std::filesystem::path& file, const FaultRegistry& re
   return ParseScenario(text.str(), file, registry, cell, task);
 }
 
-std::filesystem::path DefaultCasesDir() { return FAULTBENCH_CASES_DIR; }
+std::filesystem::path DefaultCasesDir() { return DataRoot() / "faults" / "cases"; }
 
 std::vector<std::filesystem::path> DefaultCaseFiles() {
   std::vector<std::filesystem::path> files;

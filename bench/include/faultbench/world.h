@@ -172,8 +172,9 @@ class World {
   long long tick_ = 0;
 };
 
-/// Root of the bench's data (URDF, ISO table, cases, goldens): the source
-/// tree, or $FAULTBENCH_DATA_DIR when set.
+/// Root of the bench's data (URDF, ISO table, cases, goldens), laid out like
+/// the source tree: $FAULTBENCH_DATA_DIR when set; else <prefix>/share/
+/// faultbench for an installed program; else the source tree it was built from.
 std::filesystem::path DataRoot();
 
 /// Path of the repository's Panda + drill URDF.

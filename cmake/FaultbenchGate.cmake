@@ -1,0 +1,29 @@
+# faultbench_add_gate_tests(CONTROLLER <plugin target or .so path> GOLDEN <dir>
+#                           [CASES <name or file>...] [PREFIX <test name prefix>])
+# Adds one CTest test per case that runs `faultbench run` for the controller
+# against the goldens in GOLDEN and fails on any verdict but pass. CASES
+# defaults to the shipped default suite. Bless the goldens once with
+# `faultbench bless --controller ... --golden <dir>` and commit them.
+function(faultbench_add_gate_tests)
+  cmake_parse_arguments(ARG "" "CONTROLLER;GOLDEN;PREFIX" "CASES" ${ARGN})
+  if(NOT ARG_CONTROLLER OR NOT ARG_GOLDEN)
+    message(FATAL_ERROR "faultbench_add_gate_tests: CONTROLLER and GOLDEN are required")
+  endif()
+  if(NOT ARG_CASES)
+    set(ARG_CASES nominal broken_shaft stripped_head bit_slip human_push paper_protocol)
+  endif()
+  if(NOT ARG_PREFIX)
+    set(ARG_PREFIX "faultbench.")
+  endif()
+  if(TARGET ${ARG_CONTROLLER})
+    set(controller "$<TARGET_FILE:${ARG_CONTROLLER}>")
+  else()
+    set(controller "${ARG_CONTROLLER}")
+  endif()
+  foreach(case IN LISTS ARG_CASES)
+    get_filename_component(name "${case}" NAME_WE)
+    add_test(NAME ${ARG_PREFIX}${name}
+             COMMAND faultbench::cli run --case ${case} --controller ${controller}
+                     --golden ${ARG_GOLDEN} --out ${CMAKE_CURRENT_BINARY_DIR}/faultbench/${name})
+  endforeach()
+endfunction()
