@@ -79,6 +79,9 @@ struct PhysicsWorld::Impl {
   mutable btAlignedObjectArray<btScalar> scratch_r;
   mutable btAlignedObjectArray<btVector3> scratch_v;
   mutable btAlignedObjectArray<btMatrix3x3> scratch_m;
+  // Link velocities of compTreeLinkVelocities, reused every call (hot path:
+  // bench-side force laws ask for point velocities every physics step).
+  mutable std::vector<btVector3> omega, vel;
 
   btCompoundShape* MakeCompound(const ChainBody& body, const Eigen::Isometry3d& com_T_body) {
     auto compound = std::make_unique<btCompoundShape>();
@@ -318,8 +321,11 @@ void PhysicsWorld::ApplyExternalForce(int body, const Eigen::Vector3d& point_wor
 Eigen::Vector3d PhysicsWorld::PointVelocity(int body, const Eigen::Vector3d& point_world) const {
   FB_CHECK(body >= 1 && body <= num_joints_, "point velocity of body " << body);
   const Impl& m = *impl_;
-  std::vector<btVector3> omega(num_joints_ + 1), vel(num_joints_ + 1);
-  m.multibody->compTreeLinkVelocities(omega.data(), vel.data());
+  m.omega.resize(num_joints_ + 1);
+  m.vel.resize(num_joints_ + 1);
+  m.multibody->compTreeLinkVelocities(m.omega.data(), m.vel.data());
+  const std::vector<btVector3>& omega = m.omega;
+  const std::vector<btVector3>& vel = m.vel;
   // compTreeLinkVelocities gives each link's COM velocities in its own frame.
   const btTransform& world_T_com = m.link_colliders[body]->getWorldTransform();
   const btVector3 w = world_T_com.getBasis() * omega[body];
@@ -400,7 +406,10 @@ Eigen::Isometry3d PhysicsWorld::FramePose(const std::string& frame) const {
 
 double PhysicsWorld::KineticEnergy() const {
   const Impl& m = *impl_;
-  std::vector<btVector3> omega(num_joints_ + 1), vel(num_joints_ + 1);
+  std::vector<btVector3>& omega = m.omega;
+  std::vector<btVector3>& vel = m.vel;
+  omega.resize(num_joints_ + 1);
+  vel.resize(num_joints_ + 1);
   m.multibody->compTreeLinkVelocities(omega.data(), vel.data());
   double energy = 0.0;
   for (int i = 0; i < num_joints_; ++i) {
