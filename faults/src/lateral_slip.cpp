@@ -7,6 +7,16 @@
 
 namespace faultbench {
 
+std::vector<FaultParamSpec> LateralSlipSpecs(double direction_deg_default,
+                                             double max_push_s_default) {
+  return {
+      {"direction_deg", FaultParamSpec::Kind::kNumber, "deg", direction_deg_default,
+       Interval::Closed(-180.0, 180.0), "push direction in the base x-y plane from +x"},
+      {"max_push_s", FaultParamSpec::Kind::kNumber, "s", max_push_s_default,
+       Interval::OpenClosed(0.0, 10.0), "the push ends at the latest this long after firing"},
+  };
+}
+
 Eigen::Vector3d LateralDirection(double direction_deg) {
   const double a = direction_deg * std::numbers::pi / 180.0;
   return Eigen::Vector3d(std::cos(a), std::sin(a), 0.0);

@@ -18,11 +18,10 @@ FaultType StrippedHeadType() {
   t.params = {
       {"cam_out_force_n", FaultParamSpec::Kind::kNumber, "N", d.cam_out_force_n,
        Interval::Closed(0.0, 100.0), "lateral cam-out push of the head on the bit tip"},
-      {"direction_deg", FaultParamSpec::Kind::kNumber, "deg", d.direction_deg,
-       Interval::Closed(-180.0, 180.0), "push direction in the base x-y plane from +x"},
-      {"max_push_s", FaultParamSpec::Kind::kNumber, "s", d.max_push_s, Interval::OpenClosed(0.0, 10.0),
-       "the push ends at the latest this long after firing"},
   };
+  for (FaultParamSpec& spec : LateralSlipSpecs(d.direction_deg, d.max_push_s)) {
+    t.params.push_back(std::move(spec));
+  }
   t.factory = [specs = t.params](const Trigger& trigger, const nlohmann::json& params,
                                  const std::string& where) -> std::unique_ptr<FaultInjector> {
     const FaultParamValues v = ValidateParams(params, specs, where);

@@ -5,9 +5,17 @@
 
 #include <Eigen/Core>
 
+#include <vector>
+
 #include "faultbench/fault.h"
+#include "faultbench/fault_params.h"
 
 namespace faultbench {
+
+/// The parameters every lateral slip shares, in this order: direction_deg
+/// (base x-y plane, from +x, [-180, 180]) and max_push_s ((0, 10] s).
+std::vector<FaultParamSpec> LateralSlipSpecs(double direction_deg_default,
+                                             double max_push_s_default);
 
 /// Unit vector in the base x-y plane at `direction_deg` from +x towards +y.
 Eigen::Vector3d LateralDirection(double direction_deg);
