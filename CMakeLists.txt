@@ -17,17 +17,38 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 include(GNUInstallDirs)
 include(cmake/Dependencies.cmake)
 include(cmake/CompilerFlags.cmake)
+include(cmake/FaultbenchLibrary.cmake)
 
 if(FAULTBENCH_BUILD_TESTS)
   enable_testing()
   include(cmake/FaultbenchTesting.cmake)
 endif()
 
-# Source and data locations that tests and the CLI resolve at run time.
+# Tests read fixtures from the source tree. Programs in this build tree find
+# the data (URDF, cases, ISO table, goldens) through this marker file at the
+# root of the build folder (see faultbench/common/data_paths.h); no source
+# path is compiled into a library or the installed program.
 set(FAULTBENCH_SOURCE_DIR "${PROJECT_SOURCE_DIR}")
+file(WRITE "${PROJECT_BINARY_DIR}/faultbench-source-root.txt" "${PROJECT_SOURCE_DIR}\n")
 
 add_subdirectory(bench)
 add_subdirectory(controllers)
 add_subdirectory(faults)
+if(FAULTBENCH_BUILD_TESTS)
+  add_subdirectory(integration)
+  # The layer rule (cmake/CheckLayers.cmake) on the whole tree, and on a
+  # fixture with one upward include, which it must reject.
+  add_test(NAME layers COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+           -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayers.cmake)
+  set(fb_layer_fixture "${PROJECT_BINARY_DIR}/layer_fixture")
+  file(WRITE "${fb_layer_fixture}/bench/gate/src/upward.cpp"
+       "#include \"faultbench/gate/safety.h\"\n#include \"faultbench/sim/world.h\"\n")
+  add_test(NAME layers_rejects_an_upward_include
+           COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${fb_layer_fixture} -DMIN_FILES=1
+                   -P ${PROJECT_SOURCE_DIR}/cmake/CheckLayers.cmake)
+  set_tests_properties(layers PROPERTIES LABELS unit TIMEOUT 60)
+  set_tests_properties(layers_rejects_an_upward_include PROPERTIES LABELS unit TIMEOUT 60
+    PASS_REGULAR_EXPRESSION "bench/gate/src/upward.cpp: #include \"faultbench/sim/world.h\": layer 'gate' may include only: gate;common")
+endif()
 
 include(cmake/Install.cmake)

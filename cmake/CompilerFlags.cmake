@@ -2,8 +2,16 @@
 #
 # Determinism: -ffp-contract=off forbids fused multiply-adds that the compiler
 # could otherwise choose differently per build; no CPU-specific tuning and no
-# fast-math relaxations (BULLET-NOTES §5). Bullet's float64 .so is plain SSE2 code.
+# fast-math relaxations. Bullet's float64 .so is plain SSE2 code.
 add_compile_options(-ffp-contract=off)
+
+# The same flag for code that uses faultbench from outside this build (a
+# controller plugin, a test program): every faultbench library links this
+# target PUBLIC, and it is exported as faultbench::determinism.
+add_library(faultbench_determinism INTERFACE)
+add_library(faultbench::determinism ALIAS faultbench_determinism)
+set_target_properties(faultbench_determinism PROPERTIES EXPORT_NAME determinism)
+target_compile_options(faultbench_determinism INTERFACE -ffp-contract=off)
 
 add_library(faultbench_warnings INTERFACE)
 target_compile_options(faultbench_warnings INTERFACE

@@ -19,19 +19,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
-# urdfdom exports targets but no include directories on them.
-if(NOT TARGET faultbench_urdfdom)
-  add_library(faultbench_urdfdom INTERFACE)
-  target_include_directories(faultbench_urdfdom SYSTEM INTERFACE ${urdfdom_INCLUDE_DIRS})
-  target_link_libraries(faultbench_urdfdom INTERFACE ${urdfdom_LIBRARIES})
-endif()
-
-# orocos_kdl's config provides the `orocos-kdl` target and include dirs.
-if(NOT TARGET faultbench_kdl)
-  add_library(faultbench_kdl INTERFACE)
-  target_include_directories(faultbench_kdl SYSTEM INTERFACE ${orocos_kdl_INCLUDE_DIRS})
-  target_link_libraries(faultbench_kdl INTERFACE ${orocos_kdl_LIBRARIES})
-endif()
+# urdfdom and orocos_kdl are linked (privately) by faultbench::model through
+# ${urdfdom_LIBRARIES}/${orocos_kdl_LIBRARIES} and their *_INCLUDE_DIRS.
 
 if(FAULTBENCH_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -4,14 +4,16 @@
 # the source tree, which DataRoot() finds), and faultbench_add_gate_tests().
 include(CMakePackageConfigHelpers)
 
-install(TARGETS faultbench_core faultbench_controllers faultbench_faults faultbench_warnings
-                faultbench_urdfdom faultbench_kdl faultbench
+get_property(FB_LIBRARIES GLOBAL PROPERTY FAULTBENCH_LIBRARIES)
+install(TARGETS ${FB_LIBRARIES} faultbench_core faultbench_determinism faultbench
         EXPORT faultbenchTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-install(DIRECTORY bench/include/ controllers/include/ faults/include/
+install(DIRECTORY bench/common/include/ bench/model/include/ bench/sim/include/
+                  bench/task/include/ bench/gate/include/ bench/run/include/
+                  controllers/include/ faults/include/
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(FB_SHARE ${CMAKE_INSTALL_DATADIR}/faultbench)
 install(FILES urdf/panda_drill.urdf DESTINATION ${FB_SHARE}/urdf)

@@ -3,9 +3,9 @@
 // Free motion and with the bit pressing on the workbench.
 #include <benchmark/benchmark.h>
 
-#include "faultbench/demo.h"
-#include "faultbench/work_cell.h"
-#include "faultbench/world.h"
+#include "faultbench/sim/demo.h"
+#include "faultbench/sim/work_cell.h"
+#include "faultbench/sim/world.h"
 
 namespace faultbench {
 namespace {

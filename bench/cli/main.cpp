@@ -14,18 +14,19 @@
 
 #include <CLI/CLI.hpp>
 
-#include "faultbench/builtin_faults.h"
-#include "faultbench/case_file.h"
-#include "faultbench/controller_registry.h"
-#include "faultbench/demo.h"
-#include "faultbench/energy_aware_impedance.h"
-#include "faultbench/error.h"
-#include "faultbench/hybrid_force_impedance.h"
-#include "faultbench/junit.h"
-#include "faultbench/sha256.h"
-#include "faultbench/suite.h"
-#include "faultbench/timeline.h"
-#include "faultbench/world.h"
+#include "faultbench/common/data_paths.h"
+#include "faultbench/common/error.h"
+#include "faultbench/common/sha256.h"
+#include "faultbench/controllers/controller_registry.h"
+#include "faultbench/controllers/energy_aware_impedance.h"
+#include "faultbench/controllers/hybrid_force_impedance.h"
+#include "faultbench/faults/builtin_faults.h"
+#include "faultbench/faults/case_file.h"
+#include "faultbench/faults/timeline.h"
+#include "faultbench/gate/junit.h"
+#include "faultbench/run/suite.h"
+#include "faultbench/sim/demo.h"
+#include "faultbench/sim/world.h"
 
 namespace fb = faultbench;
 

@@ -1,7 +1,7 @@
-#include "faultbench/cartesian_impedance.h"
+#include "faultbench/controllers/cartesian_impedance.h"
 
 #include "controller_params.h"
-#include "faultbench/controller_fault.h"
+#include "faultbench/controllers/controller_fault.h"
 
 namespace faultbench {
 

@@ -1,4 +1,4 @@
-#include "faultbench/controller_fault.h"
+#include "faultbench/controllers/controller_fault.h"
 
 #include <cmath>
 #include <sstream>

@@ -1,6 +1,6 @@
 #include "controller_params.h"
 
-#include "faultbench/error.h"
+#include "faultbench/common/error.h"
 
 namespace faultbench::detail {
 

@@ -7,9 +7,9 @@
 
 #include <Eigen/Core>
 
-#include "faultbench/energy_tank.h"
-#include "faultbench/param_schema.h"
-#include "faultbench/types.h"
+#include "faultbench/common/types.h"
+#include "faultbench/controllers/energy_tank.h"
+#include "faultbench/controllers/param_schema.h"
 
 namespace faultbench::detail {
 

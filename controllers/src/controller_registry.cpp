@@ -1,10 +1,10 @@
-#include "faultbench/controller_registry.h"
+#include "faultbench/controllers/controller_registry.h"
 
-#include "faultbench/cartesian_impedance.h"
-#include "faultbench/energy_aware_impedance.h"
-#include "faultbench/error.h"
-#include "faultbench/hybrid_force_impedance.h"
-#include "faultbench/plugin_loader.h"
+#include "faultbench/common/error.h"
+#include "faultbench/controllers/cartesian_impedance.h"
+#include "faultbench/controllers/energy_aware_impedance.h"
+#include "faultbench/controllers/hybrid_force_impedance.h"
+#include "faultbench/controllers/plugin_loader.h"
 
 namespace faultbench {
 

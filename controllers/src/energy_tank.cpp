@@ -1,9 +1,9 @@
-#include "faultbench/energy_tank.h"
+#include "faultbench/controllers/energy_tank.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "faultbench/error.h"
+#include "faultbench/common/error.h"
 
 namespace faultbench {
 

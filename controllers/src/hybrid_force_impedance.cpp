@@ -1,10 +1,10 @@
-#include "faultbench/hybrid_force_impedance.h"
+#include "faultbench/controllers/hybrid_force_impedance.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "controller_params.h"
-#include "faultbench/controller_fault.h"
+#include "faultbench/controllers/controller_fault.h"
 
 namespace faultbench {
 

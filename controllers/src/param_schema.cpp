@@ -1,10 +1,10 @@
-#include "faultbench/param_schema.h"
+#include "faultbench/controllers/param_schema.h"
 
 #include <cmath>
 #include <sstream>
 #include <utility>
 
-#include "faultbench/error.h"
+#include "faultbench/common/error.h"
 
 namespace faultbench {
 

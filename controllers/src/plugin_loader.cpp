@@ -1,14 +1,14 @@
-#include "faultbench/plugin_loader.h"
+#include "faultbench/controllers/plugin_loader.h"
 
 #include <dlfcn.h>
 
 #include <filesystem>
 #include <sstream>
 
-#include "faultbench/abi_convert.h"
-#include "faultbench/controller_abi.h"
-#include "faultbench/controller_fault.h"
-#include "faultbench/error.h"
+#include "faultbench/common/error.h"
+#include "faultbench/controllers/abi_convert.h"
+#include "faultbench/controllers/controller_abi.h"
+#include "faultbench/controllers/controller_fault.h"
 
 namespace faultbench {
 namespace {

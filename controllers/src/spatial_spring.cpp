@@ -1,4 +1,4 @@
-#include "faultbench/spatial_spring.h"
+#include "faultbench/controllers/spatial_spring.h"
 
 namespace faultbench {
 namespace {

@@ -1,8 +1,8 @@
-#include "faultbench/torque_rate_saturation.h"
+#include "faultbench/controllers/torque_rate_saturation.h"
 
 #include <algorithm>
 
-#include "faultbench/error.h"
+#include "faultbench/common/error.h"
 
 namespace faultbench {
 

@@ -2,18 +2,18 @@
 # by finite differences, or by an independent closed form.
 set(FB_CTL_TEST_LIBS faultbench::controllers)
 
-faultbench_add_test(param_schema_test SOURCES param_schema_test.cpp LIBS ${FB_CTL_TEST_LIBS})
-faultbench_add_test(spatial_spring_test SOURCES spatial_spring_test.cpp LIBS ${FB_CTL_TEST_LIBS})
-faultbench_add_test(energy_tank_test SOURCES energy_tank_test.cpp LIBS ${FB_CTL_TEST_LIBS})
-faultbench_add_test(energy_aware_impedance_test SOURCES energy_aware_impedance_test.cpp
+faultbench_add_test(param_schema_test TIER unit SOURCES param_schema_test.cpp LIBS ${FB_CTL_TEST_LIBS})
+faultbench_add_test(spatial_spring_test TIER unit SOURCES spatial_spring_test.cpp LIBS ${FB_CTL_TEST_LIBS})
+faultbench_add_test(energy_tank_test TIER unit SOURCES energy_tank_test.cpp LIBS ${FB_CTL_TEST_LIBS})
+faultbench_add_test(energy_aware_impedance_test TIER unit SOURCES energy_aware_impedance_test.cpp
                     LIBS ${FB_CTL_TEST_LIBS})
-faultbench_add_test(cartesian_impedance_test SOURCES cartesian_impedance_test.cpp
+faultbench_add_test(cartesian_impedance_test TIER unit SOURCES cartesian_impedance_test.cpp
                     LIBS ${FB_CTL_TEST_LIBS})
-faultbench_add_test(hybrid_force_impedance_test SOURCES hybrid_force_impedance_test.cpp
+faultbench_add_test(hybrid_force_impedance_test TIER unit SOURCES hybrid_force_impedance_test.cpp
                     LIBS ${FB_CTL_TEST_LIBS})
-faultbench_add_test(controller_registry_test SOURCES controller_registry_test.cpp
+faultbench_add_test(controller_registry_test TIER unit SOURCES controller_registry_test.cpp
                     LIBS ${FB_CTL_TEST_LIBS})
-faultbench_add_test(torque_rate_saturation_test SOURCES torque_rate_saturation_test.cpp
+faultbench_add_test(torque_rate_saturation_test TIER unit SOURCES torque_rate_saturation_test.cpp
                     LIBS ${FB_CTL_TEST_LIBS})
 
 # Broken plugins for the loader's error paths: one C99 source, four builds.
@@ -36,16 +36,13 @@ while(FB_TEST_PLUGINS)
        FB_TEST_PLUGIN_${upper}="$<TARGET_FILE:fb_test_plugin_${plugin}>")
 endwhile()
 
-faultbench_add_test(plugin_loader_test SOURCES plugin_loader_test.cpp LIBS ${FB_CTL_TEST_LIBS})
+faultbench_add_test(plugin_loader_test TIER unit SOURCES plugin_loader_test.cpp LIBS ${FB_CTL_TEST_LIBS})
 target_compile_definitions(plugin_loader_test PRIVATE
   ${FB_TEST_PLUGIN_DEFINITIONS}
   FB_ENERGY_AWARE_PLUGIN="$<TARGET_FILE:faultbench_energy_aware_plugin>")
 add_dependencies(plugin_loader_test faultbench_energy_aware_plugin ${FB_TEST_PLUGIN_TARGETS})
 
-faultbench_add_test(controller_allocation_test SOURCES controller_allocation_test.cpp
+faultbench_add_test(controller_allocation_test TIER unit SOURCES controller_allocation_test.cpp
                     LIBS ${FB_CTL_TEST_LIBS})
 # The test replaces operator new/delete with malloc/free on purpose.
 target_compile_options(controller_allocation_test PRIVATE -Wno-mismatched-new-delete)
-
-# Closed loop in the bench's physics world (links the core's World).
-faultbench_add_test(closed_loop_test SOURCES closed_loop_test.cpp LIBS ${FB_CTL_TEST_LIBS})

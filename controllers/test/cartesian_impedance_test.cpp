@@ -1,11 +1,11 @@
-#include "faultbench/cartesian_impedance.h"
+#include "faultbench/controllers/cartesian_impedance.h"
 
 #include <limits>
 
 #include <gtest/gtest.h>
 
-#include "faultbench/controller_fault.h"
-#include "faultbench/energy_aware_impedance.h"
+#include "faultbench/controllers/controller_fault.h"
+#include "faultbench/controllers/energy_aware_impedance.h"
 #include "test_fixtures.h"
 
 namespace faultbench {

@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "faultbench/controller_registry.h"
+#include "faultbench/controllers/controller_registry.h"
 #include "test_fixtures.h"
 
 namespace {

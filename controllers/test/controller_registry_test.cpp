@@ -1,8 +1,8 @@
-#include "faultbench/controller_registry.h"
+#include "faultbench/controllers/controller_registry.h"
 
 #include <gtest/gtest.h>
 
-#include "faultbench/error.h"
+#include "faultbench/common/error.h"
 #include "test_fixtures.h"
 
 namespace faultbench {

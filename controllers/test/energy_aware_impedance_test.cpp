@@ -1,11 +1,11 @@
-#include "faultbench/energy_aware_impedance.h"
+#include "faultbench/controllers/energy_aware_impedance.h"
 
 #include <cmath>
 #include <limits>
 
 #include <gtest/gtest.h>
 
-#include "faultbench/controller_fault.h"
+#include "faultbench/controllers/controller_fault.h"
 #include "test_fixtures.h"
 
 namespace faultbench {

@@ -1,8 +1,8 @@
-#include "faultbench/energy_tank.h"
+#include "faultbench/controllers/energy_tank.h"
 
 #include <gtest/gtest.h>
 
-#include "faultbench/error.h"
+#include "faultbench/common/error.h"
 #include "test_fixtures.h"
 
 namespace faultbench {

@@ -1,4 +1,4 @@
-#include "faultbench/hybrid_force_impedance.h"
+#include "faultbench/controllers/hybrid_force_impedance.h"
 
 #include <cmath>
 

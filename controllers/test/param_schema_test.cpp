@@ -1,13 +1,13 @@
-#include "faultbench/param_schema.h"
+#include "faultbench/controllers/param_schema.h"
 
 #include <functional>
 
 #include <gtest/gtest.h>
 
-#include "faultbench/cartesian_impedance.h"
-#include "faultbench/energy_aware_impedance.h"
-#include "faultbench/error.h"
-#include "faultbench/hybrid_force_impedance.h"
+#include "faultbench/common/error.h"
+#include "faultbench/controllers/cartesian_impedance.h"
+#include "faultbench/controllers/energy_aware_impedance.h"
+#include "faultbench/controllers/hybrid_force_impedance.h"
 
 namespace faultbench {
 namespace {

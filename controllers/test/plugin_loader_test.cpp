@@ -1,11 +1,11 @@
-#include "faultbench/plugin_loader.h"
+#include "faultbench/controllers/plugin_loader.h"
 
 #include <gtest/gtest.h>
 
-#include "faultbench/controller_fault.h"
-#include "faultbench/controller_registry.h"
-#include "faultbench/energy_aware_impedance.h"
-#include "faultbench/error.h"
+#include "faultbench/common/error.h"
+#include "faultbench/controllers/controller_fault.h"
+#include "faultbench/controllers/controller_registry.h"
+#include "faultbench/controllers/energy_aware_impedance.h"
 #include "test_fixtures.h"
 
 namespace faultbench {

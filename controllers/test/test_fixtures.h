@@ -9,10 +9,10 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 
-#include "faultbench/reference.h"
-#include "faultbench/robot_model.h"
-#include "faultbench/robot_state.h"
-#include "faultbench/types.h"
+#include "faultbench/common/types.h"
+#include "faultbench/model/reference.h"
+#include "faultbench/model/robot_model.h"
+#include "faultbench/model/robot_state.h"
 
 namespace faultbench::test {
 

@@ -3,7 +3,7 @@
 // Δ = rate·dt, τ_{−1} = 0 after Reset. Oracles: hand values (dyadic, so that
 // the arithmetic is exact), and the same controller with the stage made
 // inactive (1e9 N·m/s) for the unsaturated law.
-#include "faultbench/torque_rate_saturation.h"
+#include "faultbench/controllers/torque_rate_saturation.h"
 
 #include <algorithm>
 #include <cmath>
@@ -12,11 +12,11 @@
 
 #include <gtest/gtest.h>
 
-#include "faultbench/cartesian_impedance.h"
-#include "faultbench/controller_registry.h"
-#include "faultbench/energy_aware_impedance.h"
-#include "faultbench/error.h"
-#include "faultbench/hybrid_force_impedance.h"
+#include "faultbench/common/error.h"
+#include "faultbench/controllers/cartesian_impedance.h"
+#include "faultbench/controllers/controller_registry.h"
+#include "faultbench/controllers/energy_aware_impedance.h"
+#include "faultbench/controllers/hybrid_force_impedance.h"
 #include "test_fixtures.h"
 
 namespace faultbench {

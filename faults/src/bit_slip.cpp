@@ -1,6 +1,6 @@
-#include "faultbench/bit_slip.h"
+#include "faultbench/faults/bit_slip.h"
 
-#include "faultbench/unscrewing_cell.h"
+#include "faultbench/task/unscrewing_cell.h"
 
 namespace faultbench {
 

@@ -1,7 +1,7 @@
-#include "faultbench/broken_shaft.h"
+#include "faultbench/faults/broken_shaft.h"
 
-#include "faultbench/error.h"
-#include "faultbench/unscrewing_cell.h"
+#include "faultbench/common/error.h"
+#include "faultbench/task/unscrewing_cell.h"
 
 namespace faultbench {
 

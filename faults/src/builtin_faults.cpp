@@ -1,9 +1,9 @@
-#include "faultbench/builtin_faults.h"
+#include "faultbench/faults/builtin_faults.h"
 
-#include "faultbench/bit_slip.h"
-#include "faultbench/broken_shaft.h"
-#include "faultbench/human_push.h"
-#include "faultbench/stripped_head.h"
+#include "faultbench/faults/bit_slip.h"
+#include "faultbench/faults/broken_shaft.h"
+#include "faultbench/faults/human_push.h"
+#include "faultbench/faults/stripped_head.h"
 
 namespace faultbench {
 

@@ -1,16 +1,15 @@
-#include "faultbench/case_file.h"
-
-#include "faultbench/world.h"
+#include "faultbench/faults/case_file.h"
 
 #include <algorithm>
 #include <fstream>
 #include <map>
-#include <utility>
 #include <set>
 #include <sstream>
+#include <utility>
 
-#include "faultbench/error.h"
-#include "faultbench/json_fields.h"
+#include "faultbench/common/data_paths.h"
+#include "faultbench/common/error.h"
+#include "faultbench/faults/json_fields.h"
 
 namespace faultbench {
 namespace {
@@ -298,7 +297,7 @@ Scenario LoadScenario(const std::filesystem::path& file, const FaultRegistry& re
   return ParseScenario(text.str(), file, registry, cell, task);
 }
 
-std::filesystem::path DefaultCasesDir() { return DataRoot() / "faults" / "cases"; }
+std::filesystem::path DefaultCasesDir() { return DataFile("faults/cases"); }
 
 std::vector<std::filesystem::path> DefaultCaseFiles() {
   std::vector<std::filesystem::path> files;

@@ -1,8 +1,8 @@
-#include "faultbench/fault_params.h"
+#include "faultbench/faults/fault_params.h"
 
 #include <algorithm>
 
-#include "faultbench/error.h"
+#include "faultbench/common/error.h"
 
 namespace faultbench {
 

@@ -1,4 +1,4 @@
-#include "faultbench/human_push.h"
+#include "faultbench/faults/human_push.h"
 
 namespace faultbench {
 

@@ -1,9 +1,9 @@
-#include "faultbench/json_fields.h"
+#include "faultbench/faults/json_fields.h"
 
 #include <algorithm>
 #include <sstream>
 
-#include "faultbench/error.h"
+#include "faultbench/common/error.h"
 
 namespace faultbench {
 

@@ -1,9 +1,9 @@
-#include "faultbench/lateral_slip.h"
+#include "faultbench/faults/lateral_slip.h"
 
 #include <cmath>
 #include <numbers>
 
-#include "faultbench/unscrewing_cell.h"
+#include "faultbench/task/unscrewing_cell.h"
 
 namespace faultbench {
 

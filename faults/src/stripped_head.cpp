@@ -1,6 +1,6 @@
-#include "faultbench/stripped_head.h"
+#include "faultbench/faults/stripped_head.h"
 
-#include "faultbench/unscrewing_cell.h"
+#include "faultbench/task/unscrewing_cell.h"
 
 namespace faultbench {
 

@@ -1,9 +1,9 @@
-#include "faultbench/timeline.h"
+#include "faultbench/faults/timeline.h"
 
 #include <cstdio>
 
-#include "faultbench/builtin_faults.h"
-#include "faultbench/json_fields.h"
+#include "faultbench/faults/builtin_faults.h"
+#include "faultbench/faults/json_fields.h"
 
 namespace faultbench {
 namespace {

@@ -1,4 +1,4 @@
-#include "faultbench/case_file.h"
+#include "faultbench/faults/case_file.h"
 
 #include <fstream>
 

@@ -1,8 +1,8 @@
-#include "faultbench/builtin_faults.h"
+#include "faultbench/faults/builtin_faults.h"
 
 #include <gtest/gtest.h>
 
-#include "faultbench/error.h"
+#include "faultbench/common/error.h"
 
 namespace faultbench {
 namespace {

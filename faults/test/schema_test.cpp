@@ -6,7 +6,7 @@
 
 #include <gtest/gtest.h>
 
-#include "faultbench/builtin_faults.h"
+#include "faultbench/faults/builtin_faults.h"
 #include "test_support.h"
 
 namespace faultbench {

@@ -6,9 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "faultbench/builtin_faults.h"
-#include "faultbench/case_file.h"
-#include "faultbench/error.h"
+#include "faultbench/common/error.h"
+#include "faultbench/faults/builtin_faults.h"
+#include "faultbench/faults/case_file.h"
 
 namespace faultbench::test {
 

@@ -1,4 +1,4 @@
-#include "faultbench/timeline.h"
+#include "faultbench/faults/timeline.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 # Example controller plugin: energy_aware_impedance exposed through the C ABI
-# (controllers/include/faultbench/controller_abi.h). It compiles the SAME
+# (controllers/include/faultbench/controllers/controller_abi.h). It compiles the SAME
 # source files as the built-in controller, so with the same compiler and flags
 # its torques are bit-identical to the linked-in one (the plugin test checks
 # this with exact equality).
@@ -10,7 +10,7 @@
 cmake_minimum_required(VERSION 3.25)
 project(faultbench_energy_aware_plugin LANGUAGES CXX)
 
-if(NOT TARGET faultbench::core)
+if(NOT TARGET faultbench::model)
   find_package(faultbench REQUIRED)
   add_compile_options(-ffp-contract=off)
 endif()
@@ -28,7 +28,7 @@ add_library(faultbench_energy_aware_plugin MODULE
 )
 target_compile_features(faultbench_energy_aware_plugin PRIVATE cxx_std_20)
 target_include_directories(faultbench_energy_aware_plugin PRIVATE ${FB_CONTROLLERS_DIR}/include)
-target_link_libraries(faultbench_energy_aware_plugin PRIVATE faultbench::core)
+target_link_libraries(faultbench_energy_aware_plugin PRIVATE faultbench::model)
 # Only the fb_controller_* functions are exported.
 set_target_properties(faultbench_energy_aware_plugin PROPERTIES
   PREFIX "lib"

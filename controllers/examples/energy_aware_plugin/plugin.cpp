@@ -2,8 +2,8 @@
 #include <memory>
 #include <string>
 
-#include "faultbench/energy_aware_impedance.h"
-#include "faultbench/plugin_export.h"
+#include "faultbench/controllers/energy_aware_impedance.h"
+#include "faultbench/controllers/plugin_export.h"
 
 namespace {
 

@@ -10,7 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "faultbench/controller_abi.h"
+#include "faultbench/controllers/controller_abi.h"
 
 #ifndef FB_TEST_PLUGIN_MODE
 #error "define FB_TEST_PLUGIN_MODE"

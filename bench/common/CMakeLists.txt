@@ -1,0 +1,15 @@
+# faultbench::common — errors, number formatting, SHA-256, data paths, the
+# trace table and the plain records shared by the simulation and the gate.
+faultbench_add_library(common
+  SOURCES
+    src/data_paths.cpp
+    src/error.cpp
+    src/format.cpp
+    src/limit_violation.cpp
+    src/sha256.cpp
+    src/trace.cpp
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+if(FAULTBENCH_BUILD_TESTS)
+  add_subdirectory(test)
+endif()

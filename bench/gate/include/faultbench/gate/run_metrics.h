@@ -1,0 +1,48 @@
+// The metrics of one run that summaries, goldens and the CLI table report.
+// Computed from the trace by the runner; plain data here, so that the gate
+// reads them without the simulation.
+#pragma once
+
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+namespace faultbench {
+
+/// Metrics of a run; empty where the run has no such event. Units in names.
+struct RunMetrics {
+  /// Peak true contact force on plate, bench or screw head after a contact
+  /// loss (from the first touch after the loss until a push starts or the run
+  /// ends), N; 0 if the tool touched none after the loss, empty without one.
+  std::optional<double> impact_force_contact_loss_n;
+  /// Peak true contact force on plate, bench or head after the push is
+  /// released (from the first touch after the release), N; 0 if nothing is
+  /// touched, empty without a push.
+  std::optional<double> impact_force_after_push_n;
+  /// The same two impacts on the robot's estimate |f_ext|, N.
+  std::optional<double> impact_f_ext_contact_loss_n;
+  std::optional<double> impact_f_ext_after_push_n;
+  /// Peak force on the human hand, N.
+  std::optional<double> peak_human_force_n;
+  /// Peak |f_ext| estimate over the run, N.
+  double peak_f_ext_n = 0.0;
+  /// Max of bench-side kinetic energy (at the start of each tick) plus the
+  /// controller's reported spring potential for that tick, J; and the max of
+  /// the controller's own E_total, J.
+  std::optional<double> max_e_total_j;
+  std::optional<double> max_e_total_reported_j;
+  /// Work of the controller's torque over the run, from the physics, J.
+  double controller_work_j = 0.0;
+  /// Tank energy bounds as reported by a tank controller, J.
+  std::optional<double> min_tank_energy_j, max_tank_energy_j;
+  /// Time of the detected contact loss, s.
+  std::optional<double> contact_loss_time_s;
+  /// How far the screw rose, m; whether it came free.
+  double screw_rise_m = 0.0;
+  bool screw_free = false;
+};
+
+/// The metrics as JSON (null where empty).
+nlohmann::json MetricsToJson(const RunMetrics& metrics);
+
+}  // namespace faultbench

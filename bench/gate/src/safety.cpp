@@ -1,0 +1,629 @@
+#include "faultbench/gate/safety.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+#include "faultbench/common/data_paths.h"
+#include "faultbench/common/error.h"
+#include "faultbench/common/format.h"
+
+namespace faultbench {
+namespace {
+
+using nlohmann::json;
+
+constexpr int kNumAreas = 29;
+// Times within this of a window boundary count as on it (t_s is k·dt in
+// floating point).
+constexpr double kTimeEpsilon_s = 1e-9;
+
+// ---------------------------------------------------------------- table ---
+
+std::string ValueText(const json& value) {
+  std::string text = value.dump();
+  if (text.size() > 80) text = text.substr(0, 77) + "...";
+  return text;
+}
+
+[[noreturn]] void ThrowTable(const std::string& file, const std::string& pointer,
+                             const json& value, const std::string& allowed) {
+  throw InputError(file + ": " + pointer + " = " + ValueText(value) + ": " + allowed);
+}
+
+void CheckKeys(const json& object, const std::string& file, const std::string& pointer,
+               const std::vector<std::string>& allowed, const std::vector<std::string>& required,
+               const std::string& what) {
+  if (!object.is_object()) ThrowTable(file, pointer, object, "must be an object (" + what + ")");
+  std::string allowed_text;
+  for (const std::string& key : allowed) allowed_text += (allowed_text.empty() ? "" : ", ") + key;
+  for (const auto& [key, value] : object.items()) {
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+      ThrowTable(file, pointer + "/" + key, value, "unknown key; allowed: " + allowed_text);
+    }
+  }
+  for (const std::string& key : required) {
+    if (!object.contains(key)) {
+      throw InputError(file + ": " + pointer + "/" + key + ": missing; required (" + what + ")");
+    }
+  }
+}
+
+double PositiveNumber(const json& object, const std::string& key, const std::string& file,
+                      const std::string& pointer, const std::string& unit) {
+  const json& v = object.at(key);
+  if (!v.is_number() || !(v.get<double>() > 0.0) || !std::isfinite(v.get<double>())) {
+    ThrowTable(file, pointer + "/" + key, v, "must be a number > 0 (" + unit + ")");
+  }
+  return v.get<double>();
+}
+
+std::optional<double> PositiveOrNull(const json& object, const std::string& key,
+                                     const std::string& file, const std::string& pointer,
+                                     const std::string& unit) {
+  if (object.at(key).is_null()) return std::nullopt;
+  const json& v = object.at(key);
+  if (!v.is_number() || !(v.get<double>() > 0.0) || !std::isfinite(v.get<double>())) {
+    ThrowTable(file, pointer + "/" + key, v, "must be a number > 0 (" + unit + ") or null");
+  }
+  return v.get<double>();
+}
+
+std::string StringValue(const json& object, const std::string& key, const std::string& file,
+                        const std::string& pointer, bool nullable) {
+  const json& v = object.at(key);
+  if (nullable && v.is_null()) return "";
+  if (!v.is_string()) {
+    ThrowTable(file, pointer + "/" + key, v, nullable ? "must be a string or null" : "must be a string");
+  }
+  return v.get<std::string>();
+}
+
+BodyAreaLimits ReadArea(const json& entry, const std::string& file, const std::string& pointer) {
+  static const std::vector<std::string> keys = {
+      "area_number",       "region",
+      "area",              "body_side",
+      "quasi_static_force_n", "quasi_static_pressure_n_per_cm2",
+      "transient_force_n", "transient_pressure_n_per_cm2",
+      "effective_spring_constant_n_per_m", "effective_mass_kg",
+      "max_transfer_energy_j", "sources"};
+  CheckKeys(entry, file, pointer, keys, keys, "an ISO/TS 15066 body area");
+  BodyAreaLimits a;
+  const json& number = entry.at("area_number");
+  if (!number.is_number_integer() || number.get<long long>() < 1 ||
+      number.get<long long>() > kNumAreas) {
+    ThrowTable(file, pointer + "/area_number", number, "must be an integer in [1, 29]");
+  }
+  a.area_number = number.get<int>();
+  a.region = StringValue(entry, "region", file, pointer, false);
+  a.area = StringValue(entry, "area", file, pointer, false);
+  a.body_side = StringValue(entry, "body_side", file, pointer, true);
+  a.quasi_static_force_n = PositiveNumber(entry, "quasi_static_force_n", file, pointer, "N");
+  a.quasi_static_pressure_n_per_cm2 =
+      PositiveNumber(entry, "quasi_static_pressure_n_per_cm2", file, pointer, "N/cm^2");
+  a.transient_force_n = PositiveOrNull(entry, "transient_force_n", file, pointer, "N");
+  a.transient_pressure_n_per_cm2 =
+      PositiveOrNull(entry, "transient_pressure_n_per_cm2", file, pointer, "N/cm^2");
+  a.spring_constant_n_per_m =
+      PositiveNumber(entry, "effective_spring_constant_n_per_m", file, pointer, "N/m");
+  a.effective_mass_kg = PositiveNumber(entry, "effective_mass_kg", file, pointer, "kg");
+  a.max_transfer_energy_j = PositiveOrNull(entry, "max_transfer_energy_j", file, pointer, "J");
+  const json& sources = entry.at("sources");
+  static const std::vector<std::string> quantities = {"pressure", "force", "spring_constant",
+                                                      "effective_mass", "max_transfer_energy"};
+  CheckKeys(sources, file, pointer + "/sources", quantities, quantities,
+            "source ids per quantity");
+  for (const std::string& q : quantities) {
+    const json& ids = sources.at(q);
+    const std::string where = pointer + "/sources/" + q;
+    if (!ids.is_array()) ThrowTable(file, where, ids, "must be an array of source ids");
+    a.sources[q];  // present even when empty
+    for (const json& id : ids) {
+      if (!id.is_string() || id.get<std::string>().empty()) {
+        ThrowTable(file, where, ids, "must be an array of non-empty source id strings");
+      }
+      a.sources[q].push_back(id.get<std::string>());
+    }
+  }
+  // A value that needs sources must have some.
+  for (const std::string& q : {std::string("pressure"), std::string("force"),
+                               std::string("spring_constant"), std::string("effective_mass")}) {
+    if (a.sources[q].empty()) ThrowTable(file, pointer + "/sources/" + q, sources.at(q), "must name at least one source");
+  }
+  if (a.max_transfer_energy_j && a.sources["max_transfer_energy"].empty()) {
+    ThrowTable(file, pointer + "/sources/max_transfer_energy", sources.at("max_transfer_energy"),
+               "must name at least one source (max_transfer_energy_j is given)");
+  }
+  return a;
+}
+
+// ---------------------------------------------------------------- trace ---
+
+size_t Column(const Trace& trace, const std::string& name, const std::string& check) {
+  FB_CHECK(trace.HasColumn(name),
+           "safety check " << check << ": the trace has no column \"" << name << "\"");
+  return trace.ColumnIndex(name);
+}
+
+double TickSeconds(const Trace& trace) {
+  if (trace.num_rows() < 2) return 1e-3;
+  const size_t t = trace.ColumnIndex("t_s");
+  const double dt = trace.at(1, t) - trace.at(0, t);
+  FB_CHECK(dt > 0.0 && std::isfinite(dt), "trace t_s is not increasing: dt = " << dt);
+  return dt;
+}
+
+double Norm3(const Trace& trace, size_t row, size_t x) {
+  return std::sqrt(trace.at(row, x) * trace.at(row, x) + trace.at(row, x + 1) * trace.at(row, x + 1) +
+                   trace.at(row, x + 2) * trace.at(row, x + 2));
+}
+
+std::string Seconds(double t) { return FormatNumber(t) + " s"; }
+
+// The worst value of a per-row quantity and the first row above a limit.
+struct Scan {
+  double max = 0.0;
+  std::optional<double> max_t;
+  std::optional<double> first_violation_s;
+};
+
+template <typename Value>
+Scan ScanRows(const Trace& trace, double limit, Value value) {
+  Scan s;
+  const size_t t = trace.ColumnIndex("t_s");
+  bool any = false;
+  for (size_t r = 0; r < trace.num_rows(); ++r) {
+    const double v = value(r);
+    if (!any || v > s.max) {
+      s.max = v;
+      s.max_t = trace.at(r, t);
+      any = true;
+    }
+    if (!s.first_violation_s && v > limit) s.first_violation_s = trace.at(r, t);
+  }
+  return s;
+}
+
+std::string AtTime(const std::optional<double>& t) { return t ? " at t = " + Seconds(*t) : ""; }
+
+// ------------------------------------------------------------ ISO checks ---
+
+std::string IsoSource(const IsoTable& iso, const BodyAreaLimits& a, const std::string& table,
+                      const std::string& what, const std::string& ids) {
+  return "ISO/TS 15066 " + table + ", " + a.Label() + ", " + what + " [" + ids + "]; " +
+         iso.file().filename().string();
+}
+
+void IsoChecks(const SafetyInputs& in, const RegionAssignment& region, SafetyReport& report) {
+  const Trace& trace = in.trace;
+  const BodyAreaLimits& a = in.iso.Area(region.area_number);
+  const std::string& ch = region.channel;
+  const std::string peak_column = "f_" + ch + "_peak";
+  const size_t peak = Column(trace, peak_column, "iso_*_" + ch);
+  const size_t fx = Column(trace, "f_" + ch + "_x", "iso_quasi_static_force_" + ch);
+  FB_CHECK(trace.HasColumn("f_" + ch + "_y") && trace.HasColumn("f_" + ch + "_z") &&
+               trace.ColumnIndex("f_" + ch + "_y") == fx + 1 &&
+               trace.ColumnIndex("f_" + ch + "_z") == fx + 2,
+           "trace columns f_" << ch << "_x/y/z must be adjacent");
+  const auto peak_of = [&](size_t r) { return trace.at(r, peak); };
+
+  // Transient force.
+  {
+    const std::string name = "iso_transient_force_" + ch;
+    if (!a.transient_force_n) {
+      report.notes.push_back(name + " not checked: " + a.Label() +
+                             " has no transient force limit in the table");
+    } else {
+      const double limit = *a.transient_force_n;
+      const Scan s = ScanRows(trace, limit, peak_of);
+      CheckResult c{name, !s.first_violation_s, s.max, limit, "N",
+                    IsoSource(in.iso, a, "Table A.2", "transient force", a.SourceIds("force")),
+                    s.first_violation_s,
+                    "max of " + peak_column + " (largest |force| of any physics step of a tick) = " +
+                        FormatNumber(s.max) + " N" + AtTime(s.max_t),
+                    /*lower_bound=*/false};
+      report.checks.push_back(std::move(c));
+    }
+  }
+  // Transient pressure.
+  {
+    const std::string name = "iso_transient_pressure_" + ch;
+    const auto area_it = in.contact_area_cm2.find(ch);
+    if (!a.transient_pressure_n_per_cm2) {
+      report.notes.push_back(name + " not checked: " + a.Label() +
+                             " has no transient pressure limit in the table");
+    } else if (area_it == in.contact_area_cm2.end()) {
+      report.notes.push_back(name + " not checked: no contact area is given for channel " + ch);
+    } else {
+      const double area_cm2 = area_it->second;
+      FB_CHECK(area_cm2 > 0.0 && std::isfinite(area_cm2),
+               "contact area of channel " << ch << " = " << area_cm2 << " cm^2: must be > 0");
+      const double limit = *a.transient_pressure_n_per_cm2;
+      const Scan s = ScanRows(trace, limit, [&](size_t r) { return peak_of(r) / area_cm2; });
+      CheckResult c{name, !s.first_violation_s, s.max, limit, "N/cm^2",
+                    IsoSource(in.iso, a, "Table A.2", "transient pressure", a.SourceIds("pressure")),
+                    s.first_violation_s,
+                    "max of " + peak_column + " / contact area " + FormatNumber(area_cm2) +
+                        " cm^2 (uniform pressure) = " + FormatNumber(s.max) + " N/cm^2" +
+                        AtTime(s.max_t),
+                    /*lower_bound=*/false};
+      report.checks.push_back(std::move(c));
+    }
+  }
+  // Quasi-static force (bench convention, safety.h).
+  {
+    const std::string name = "iso_quasi_static_force_" + ch;
+    const double limit = a.quasi_static_force_n;
+    const size_t t = trace.ColumnIndex("t_s");
+    double value = 0.0;
+    std::optional<double> value_t, first;
+    int contacts = 0, long_contacts = 0;
+    size_t r = 0;
+    const size_t rows = trace.num_rows();
+    while (r < rows) {
+      if (!(Norm3(trace, r, fx) > kContactThreshold_n)) {
+        ++r;
+        continue;
+      }
+      const size_t start = r;
+      while (r < rows && Norm3(trace, r, fx) > kContactThreshold_n) ++r;
+      ++contacts;
+      const double from_s = trace.at(start, t) + kQuasiStaticDelay_s;
+      bool is_long = false;
+      for (size_t k = start; k < r; ++k) {
+        if (trace.at(k, t) < from_s - kTimeEpsilon_s) continue;
+        is_long = true;
+        const double f = Norm3(trace, k, fx);
+        if (!value_t || f > value) {
+          value = f;
+          value_t = trace.at(k, t);
+        }
+        if (!first && f > limit) first = trace.at(k, t);
+      }
+      long_contacts += is_long ? 1 : 0;
+    }
+    CheckResult c{name, !first, value, limit, "N",
+                  IsoSource(in.iso, a, "Table A.2", "quasi-static force", a.SourceIds("force")),
+                  first,
+                  "bench convention: contact = |f_" + ch + "| > " + FormatNumber(kContactThreshold_n) +
+                      " N (tick mean); in each contact longer than " +
+                      FormatNumber(kQuasiStaticDelay_s) + " s, |f| from " +
+                      FormatNumber(kQuasiStaticDelay_s) + " s after its start to its end; " +
+                      std::to_string(contacts) + " contact(s), " + std::to_string(long_contacts) +
+                      " longer than " + FormatNumber(kQuasiStaticDelay_s) + " s; max " +
+                      FormatNumber(value) + " N" + AtTime(value_t),
+                  /*lower_bound=*/false};
+    report.checks.push_back(std::move(c));
+  }
+  // Transferred energy.
+  {
+    const std::string name = "iso_transfer_energy_" + ch;
+    if (!a.max_transfer_energy_j) {
+      report.notes.push_back(name + " not checked: " + a.Label() +
+                             " has no maximum transfer energy in the table (no source gives one)");
+    } else {
+      const double k = a.spring_constant_n_per_m;
+      const double limit = *a.max_transfer_energy_j;
+      const Scan s =
+          ScanRows(trace, limit, [&](size_t r) { return peak_of(r) * peak_of(r) / (2.0 * k); });
+      CheckResult c{name, !s.first_violation_s, s.max, limit, "J",
+                    IsoSource(in.iso, a, "Table A.4 (via S7)", "maximum transfer energy",
+                              a.SourceIds("max_transfer_energy")) +
+                        "; k = " + FormatNumber(k) + " N/m from Table A.3 [" +
+                        a.SourceIds("spring_constant") + "]",
+                    s.first_violation_s,
+                    "E = " + peak_column + "^2 / (2 k), k = " + FormatNumber(k) + " N/m; max " +
+                        FormatNumber(s.max) + " J" + AtTime(s.max_t),
+                    /*lower_bound=*/false};
+      report.checks.push_back(std::move(c));
+    }
+  }
+}
+
+// ----------------------------------------------------- controller checks ---
+
+CheckResult TorqueReflex(const std::optional<LimitViolation>& v) {
+  CheckResult c;
+  c.name = "torque_reflex";
+  c.limit_source = "Franka docs, Limits for Panda (effort 87/12 N·m from the URDF; torque rate " +
+                   FormatNumber(kTorqueRateLimit_nm_per_s) + " N·m/s)";
+  if (!v) {
+    c.passed = true;
+    c.detail = "no torque or torque-rate limit violation: |tau_c + g| <= effort and |dtau_c/dt| <= " +
+               FormatNumber(kTorqueRateLimit_nm_per_s) + " N·m/s on every tick";
+    return c;
+  }
+  c.passed = false;
+  c.value = v->value;
+  c.limit = v->limit;
+  c.unit = v->kind == LimitViolation::Kind::kTorque ? "N·m" : "N·m/s";
+  c.first_violation_s = v->time_s;
+  c.detail = std::string(v->kind == LimitViolation::Kind::kTorque ? "torque" : "torque-rate") +
+             " limit violated on joint " + std::to_string(v->joint + 1) + ": |value| " +
+             FormatNumber(v->value) + " " + c.unit + " > limit " + FormatNumber(v->limit) + " " +
+             c.unit + " at t = " + Seconds(v->time_s) + "; the reflex stopped the run (" +
+             v->Describe() + ")";
+  return c;
+}
+
+CheckResult EnergyTotal(const Trace& trace, double max_j, const std::string& source) {
+  const size_t t = trace.ColumnIndex("t_s");
+  const size_t kin = Column(trace, "e_kin_j", "energy_total");
+  const size_t u = Column(trace, "ctl_u_spring_j", "energy_total");
+  double value = 0.0;
+  std::optional<double> value_t, first;
+  int run = 0, single_ticks = 0;
+  std::optional<double> run_start;
+  for (size_t r = 1; r < trace.num_rows(); ++r) {
+    const double e = trace.at(r - 1, kin) + trace.at(r, u);
+    if (!value_t || e > value) {
+      value = e;
+      value_t = trace.at(r, t);
+    }
+    if (e > max_j + kEnergyTolerance_j) {
+      if (run == 0) run_start = trace.at(r, t);
+      ++run;
+      if (run == kEnergyAllowedTransientTicks + 1 && !first) first = run_start;
+    } else {
+      if (run == 1) ++single_ticks;
+      run = 0;
+    }
+  }
+  if (run == 1) ++single_ticks;
+  CheckResult c{"energy_total", !first, value, max_j, "J", "max_e_total_j (" + source + ")", first,
+                "bench-side E_total(k) = e_kin_j(k-1) + ctl_u_spring_j(k) (kinetic energy from the "
+                "physics at the end of the previous tick + the controller's spring potential), "
+                "from the second tick on; fails above the limit + " +
+                    FormatNumber(kEnergyTolerance_j) + " J on two or more consecutive ticks; max " +
+                    FormatNumber(value) + " J" + AtTime(value_t) + "; " +
+                    std::to_string(single_ticks) + " allowed one-tick transient(s)",
+                /*lower_bound=*/false};
+  return c;
+}
+
+CheckResult TankBounds(const Trace& trace, const ControllerPromises& p) {
+  const size_t t = trace.ColumnIndex("t_s");
+  const size_t e = Column(trace, "ctl_e_tank_j", "tank_bounds");
+  const double lo = p.tank_min_j.value_or(-std::numeric_limits<double>::infinity());
+  const double hi = p.tank_max_j.value_or(std::numeric_limits<double>::infinity());
+  double min_e = 0.0, max_e = 0.0;
+  std::optional<double> first;
+  bool first_below = false;
+  for (size_t r = 0; r < trace.num_rows(); ++r) {
+    const double v = trace.at(r, e);
+    min_e = r == 0 ? v : std::min(min_e, v);
+    max_e = r == 0 ? v : std::max(max_e, v);
+    if (!first && (v < lo - kTankTolerance_j || v > hi + kTankTolerance_j)) {
+      first = trace.at(r, t);
+      first_below = v < lo - kTankTolerance_j;
+    }
+  }
+  CheckResult c;
+  c.name = "tank_bounds";
+  c.passed = !first;
+  c.unit = "J";
+  c.first_violation_s = first;
+  const bool report_lower = p.tank_min_j && (first ? first_below : !p.tank_max_j);
+  c.lower_bound = report_lower;
+  c.value = report_lower ? min_e : max_e;
+  c.limit = report_lower ? lo : hi;
+  c.limit_source = std::string(report_lower ? "tank_min_j" : "tank_max_j") + " (" + p.source + ")";
+  c.detail = "ctl_e_tank_j in [" + FormatNumber(min_e) + ", " + FormatNumber(max_e) +
+             "] J; promised [" + (p.tank_min_j ? FormatNumber(lo) : std::string("-inf")) + ", " +
+             (p.tank_max_j ? FormatNumber(hi) : std::string("inf")) + "] J +/- " +
+             FormatNumber(kTankTolerance_j) + " J";
+  return c;
+}
+
+CheckResult Passivity(const Trace& trace, double initial_j, const std::string& source) {
+  const size_t t = trace.ColumnIndex("t_s");
+  const size_t w = Column(trace, "w_ctrl_j", "passivity");
+  const size_t flow = Column(trace, "ctl_tank_flow_w", "passivity");
+  const double dt = TickSeconds(trace);
+  double harvested = 0.0, value = 0.0;
+  std::optional<double> value_t, first;
+  for (size_t r = 0; r < trace.num_rows(); ++r) {
+    harvested += std::max(0.0, trace.at(r, flow)) * dt;
+    const double excess = trace.at(r, w) - (initial_j + harvested);
+    if (!value_t || excess > value) {
+      value = excess;
+      value_t = trace.at(r, t);
+    }
+    if (!first && excess > 0.0) first = trace.at(r, t);
+  }
+  CheckResult c{"passivity", !first, value, 0.0, "J",
+                "tank_initial_j = " + FormatNumber(initial_j) + " J (" + source + ")", first,
+                "w_ctrl_j(k) - (E_tank(0) + harvested(k)), harvested(k) = sum over ticks i <= k of "
+                "max(0, ctl_tank_flow_w(i)) * " + FormatNumber(dt) + " s; max " +
+                    FormatNumber(value) + " J" + AtTime(value_t) + "; harvested over the run " +
+                    FormatNumber(harvested) + " J",
+                /*lower_bound=*/false};
+  return c;
+}
+
+std::string UnitSuffix(const std::string& unit) { return unit.empty() ? "" : " " + unit; }
+
+}  // namespace
+
+// ------------------------------------------------------------- public ---
+
+std::string BodyAreaLimits::Label() const {
+  return "area " + std::to_string(area_number) + " (" + region + ": " + area +
+         (body_side.empty() ? "" : ", " + body_side) + ")";
+}
+
+std::string BodyAreaLimits::SourceIds(const std::string& quantity) const {
+  const auto it = sources.find(quantity);
+  std::string out;
+  if (it == sources.end()) return out;
+  for (const std::string& id : it->second) out += (out.empty() ? "" : ", ") + id;
+  return out;
+}
+
+IsoTable IsoTable::Load(const std::filesystem::path& file) {
+  const std::string f = file.string();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(f + ": cannot open the ISO/TS 15066 table");
+  std::ostringstream text;
+  text << in.rdbuf();
+  json doc;
+  try {
+    doc = json::parse(text.str());
+  } catch (const json::parse_error& e) {
+    throw InputError(f + ": not valid JSON: " + e.what());
+  }
+  if (!doc.is_object()) {
+    throw InputError(f + ": the document = " + ValueText(doc) +
+                     ": must be a JSON object (the ISO/TS 15066 table)");
+  }
+  CheckKeys(doc, f, "",
+            {"title", "edition_note", "compiled_from", "generated_by", "units", "conventions",
+             "sources", "body_areas"},
+            {"edition_note", "body_areas"}, "the ISO/TS 15066 table");
+  IsoTable table;
+  table.file_ = file;
+  table.edition_note_ = StringValue(doc, "edition_note", f, "", false);
+  if (table.edition_note_.empty()) ThrowTable(f, "/edition_note", doc.at("edition_note"), "must not be empty");
+  const json& areas = doc.at("body_areas");
+  if (!areas.is_array()) ThrowTable(f, "/body_areas", areas, "must be an array of body areas");
+  std::vector<std::optional<BodyAreaLimits>> by_number(kNumAreas + 1);
+  for (size_t i = 0; i < areas.size(); ++i) {
+    const std::string pointer = "/body_areas/" + std::to_string(i);
+    BodyAreaLimits a = ReadArea(areas[i], f, pointer);
+    if (by_number[static_cast<size_t>(a.area_number)]) {
+      ThrowTable(f, pointer + "/area_number", a.area_number, "duplicate area number; each area appears once");
+    }
+    by_number[static_cast<size_t>(a.area_number)] = std::move(a);
+  }
+  for (int n = 1; n <= kNumAreas; ++n) {
+    if (!by_number[static_cast<size_t>(n)]) {
+      throw InputError(f + ": /body_areas: ISO/TS 15066 body area " + std::to_string(n) +
+                       " is missing; the table must list all areas 1-29");
+    }
+    table.areas_.push_back(*by_number[static_cast<size_t>(n)]);
+  }
+  return table;
+}
+
+const BodyAreaLimits& IsoTable::Area(int area_number) const {
+  if (area_number < 1 || area_number > static_cast<int>(areas_.size())) {
+    throw InputError(file_.string() + ": ISO/TS 15066 body area " + std::to_string(area_number) +
+                     " is not in the table (1-" + std::to_string(areas_.size()) + ")");
+  }
+  return areas_[static_cast<size_t>(area_number - 1)];
+}
+
+std::filesystem::path DefaultIsoTablePath() { return DataFile("bench/data/iso_ts_15066.json"); }
+
+nlohmann::json CheckResult::ToJson() const {
+  const auto number = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  return {{"name", name},
+          {"passed", passed},
+          {"value", number(value)},
+          {"limit", number(limit)},
+          {"unit", unit},
+          {"limit_source", limit_source},
+          {"first_violation_s", first_violation_s ? json(*first_violation_s) : json(nullptr)},
+          {"detail", detail},
+          {"lower_bound", lower_bound}};
+}
+
+SafetyReport EvaluateSafety(const SafetyInputs& in) {
+  SafetyReport report;
+  FB_CHECK(in.trace.HasColumn("t_s"), "safety checks: the trace has no column \"t_s\"");
+  if (!in.regions.empty()) {
+    report.notes.push_back("ISO/TS 15066 limits from " + in.iso.file().filename().string() + ": " +
+                           in.iso.edition_note());
+  }
+  std::set<std::string> channels;
+  for (const RegionAssignment& region : in.regions) {
+    // Check names are per channel; a second assignment would duplicate them.
+    if (!channels.insert(region.channel).second) {
+      throw InputError("safety checks: channel \"" + region.channel +
+                       "\" is assigned to a body area twice");
+    }
+    IsoChecks(in, region, report);
+  }
+
+  report.checks.push_back(TorqueReflex(in.violation));
+
+  const ControllerPromises& p = in.promises;
+  if (p.max_e_total_j) {
+    report.checks.push_back(EnergyTotal(in.trace, *p.max_e_total_j, p.source));
+  } else {
+    report.notes.push_back("energy_total not checked: the controller promises no maximum E_total");
+  }
+  if (p.tank_min_j || p.tank_max_j) {
+    report.checks.push_back(TankBounds(in.trace, p));
+  } else {
+    report.notes.push_back("tank_bounds not checked: the controller promises no tank bounds");
+  }
+  if (p.tank_initial_j) {
+    report.checks.push_back(Passivity(in.trace, *p.tank_initial_j, p.source));
+  } else {
+    report.notes.push_back("passivity not checked: the controller promises no energy tank");
+  }
+  return report;
+}
+
+std::vector<CheckResult> RunSafetyChecks(const SafetyInputs& inputs) {
+  return EvaluateSafety(inputs).checks;
+}
+
+std::string VerdictName(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::kPass: return "pass";
+    case Verdict::kFail: return "fail";
+    case Verdict::kError: return "error";
+  }
+  throw InternalError("unknown verdict " + std::to_string(static_cast<int>(verdict)));
+}
+
+VerdictResult DecideVerdict(bool run_errored, const std::string& error_message,
+                            const std::vector<CheckResult>& checks,
+                            const std::vector<std::string>& expected_failures,
+                            bool golden_passed, const std::vector<std::string>& golden_failures) {
+  VerdictResult result;
+  if (run_errored) {
+    result.verdict = Verdict::kError;
+    result.reasons.push_back("run error: " + error_message);
+    return result;
+  }
+  const std::set<std::string> expected(expected_failures.begin(), expected_failures.end());
+  std::set<std::string> names;
+  for (const CheckResult& c : checks) {
+    names.insert(c.name);
+    const bool expected_to_fail = expected.count(c.name) > 0;
+    if (!c.passed && !expected_to_fail) {
+      const std::string unit = UnitSuffix(c.unit);
+      result.reasons.push_back("check " + c.name + " failed: value " + FormatNumber(c.value) + unit +
+                               (c.lower_bound ? " < " : " > ") + "limit " + FormatNumber(c.limit) +
+                               unit + " (" + c.limit_source + ")" + AtTime(c.first_violation_s));
+    } else if (c.passed && expected_to_fail) {
+      result.reasons.push_back("check " + c.name +
+                               " was expected to fail but passed: update the case's "
+                               "expected_failures");
+    }
+  }
+  std::string known;
+  for (const CheckResult& c : checks) known += (known.empty() ? "" : ", ") + c.name;
+  for (const std::string& name : expected) {
+    if (names.count(name) == 0) {
+      result.reasons.push_back("expected failure \"" + name +
+                               "\": unknown check name; this run's checks are " +
+                               (known.empty() ? std::string("none") : known));
+    }
+  }
+  if (!golden_passed && golden_failures.empty()) {
+    result.reasons.push_back("golden comparison failed");
+  }
+  for (const std::string& g : golden_failures) result.reasons.push_back("golden: " + g);
+  result.verdict = result.reasons.empty() ? Verdict::kPass : Verdict::kFail;
+  return result;
+}
+
+}  // namespace faultbench

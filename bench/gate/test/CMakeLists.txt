@@ -1,0 +1,4 @@
+# Unit tests of the gate: they link no simulation and no Bullet.
+faultbench_add_test(golden_test TIER unit SOURCES golden_test.cpp LIBS faultbench::gate)
+faultbench_add_test(safety_test TIER unit SOURCES safety_test.cpp LIBS faultbench::gate)
+faultbench_add_test(junit_test TIER unit SOURCES junit_test.cpp LIBS faultbench::gate)

@@ -1,0 +1,659 @@
+// Golden traces: envelope format, reading and writing, comparison with
+// tolerances, and the bless summary. Synthetic 40 s traces at 1 kHz with a
+// one-tick impact spike stand in for a run.
+#include "faultbench/gate/golden.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "faultbench/common/error.h"
+#include "faultbench/gate/run_metrics.h"
+
+namespace faultbench {
+namespace {
+
+using ::testing::HasSubstr;
+namespace fs = std::filesystem;
+
+constexpr size_t kRows = 40000;      // 40 s at 1 kHz
+constexpr size_t kSpikeRow = 15620;  // t = 15.62 s, inside window [15.600, 15.625)
+constexpr double kSpikeN = 30.0;
+
+struct TraceOptions {
+  double plate_scale = 1.0;
+  long spike_shift_ticks = 0;
+  size_t rows = kRows;
+  bool with_e_kin = true;
+  bool extra_column = false;
+};
+
+// Contact force: 0 before 5 s, then 15 N with a slow ripple, and one tick at
+// 30 N (an impact the 1 kHz trace sees for 1 ms only).
+double PlateForce(size_t row) {
+  const double t = row * 1e-3;
+  return t < 5.0 ? 0.0 : 15.0 + 0.5 * std::sin(2.0 * M_PI * 0.7 * t);
+}
+
+Trace MakeTrace(const TraceOptions& o = {}) {
+  std::vector<std::string> columns = {
+      "t_s", "phase", "q1", "f_plate_peak", "f_ext_z", "tcp_z", "ctl_e_total_j", "m_tool_x"};
+  if (o.with_e_kin) columns.push_back("e_kin_j");
+  if (o.extra_column) columns.push_back("p_ctrl_w");
+  Trace trace(columns);
+  const size_t spike = static_cast<size_t>(static_cast<long>(kSpikeRow) + o.spike_shift_ticks);
+  for (size_t r = 0; r < o.rows; ++r) {
+    const double t = r * 1e-3;
+    auto row = trace.AppendRow();
+    size_t i = 0;
+    const double e_kin = 0.02 * std::pow(std::sin(0.3 * t), 2);
+    row[i++] = t;
+    row[i++] = t < 5.0 ? 1.0 : 2.0;
+    row[i++] = 0.1 * t;
+    row[i++] = o.plate_scale * (r == spike ? kSpikeN : PlateForce(r));
+    row[i++] = t < 5.0 ? 0.0 : 15.0 * (1.0 - std::exp(-(t - 5.0) / 0.1));
+    row[i++] = 0.3 - 0.01 * t / 40.0 + 0.0005 * std::sin(t);
+    row[i++] = e_kin + 0.01;
+    row[i++] = 0.2;
+    if (o.with_e_kin) row[i++] = e_kin;
+    if (o.extra_column) row[i++] = 1.0;
+  }
+  return trace;
+}
+
+GoldenMetadata Meta() {
+  GoldenMetadata m;
+  m.case_name = "contact_loss";
+  m.controller = "energy_aware_impedance";
+  m.faultbench_version = "0.4.0";
+  m.git_commit = "f171219affa8";
+  m.bullet_version = "3.24";
+  m.compiler = "GNU 12.2.0";
+  m.control_dt_s = 0.001;
+  m.physics_substeps = 2;
+  m.case_sha256 = std::string(64, 'a');
+  m.controller_params_sha256 = std::string(64, 'b');
+  return m;
+}
+
+nlohmann::json Metrics(double impact_n = 27.0) {
+  RunMetrics m;
+  m.impact_force_contact_loss_n = impact_n;
+  m.impact_f_ext_contact_loss_n = 20.0;
+  m.peak_f_ext_n = 15.7;
+  m.max_e_total_j = 0.03;
+  m.controller_work_j = -0.36;
+  m.contact_loss_time_s = 15.6;
+  m.screw_rise_m = 0.0245;
+  return MetricsToJson(m);
+}
+
+const nlohmann::json kNoOverrides = nlohmann::json::object();
+
+// A fresh folder under the test temp dir, removed when the test ends.
+class ScratchDir {
+ public:
+  explicit ScratchDir(const std::string& name)
+      : path_(fs::path(::testing::TempDir()) / ("golden_test_" + name)) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void WriteText(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+}
+
+const GoldenSignal& Signal(const Golden& g, const std::string& name) {
+  for (const GoldenSignal& s : g.signals) {
+    if (s.name == name) return s;
+  }
+  ADD_FAILURE() << "no signal " << name;
+  return g.signals.front();
+}
+
+// The failures without the provenance line that ends them.
+std::vector<std::string> Problems(const GoldenComparison& c) {
+  if (c.pass) return c.failures;
+  EXPECT_FALSE(c.failures.empty());
+  if (c.failures.empty()) return {};
+  EXPECT_EQ(c.failures.back(), c.provenance);
+  return {c.failures.begin(), c.failures.end() - 1};
+}
+
+std::string Joined(const GoldenComparison& c) {
+  std::string out;
+  for (const std::string& f : Problems(c)) out += f + "\n";
+  return out;
+}
+
+// A 40-signal trace with noisy values on every signal: the size bound's
+// worst realistic case (the default selection of a real run is 39-48).
+Trace FortySignalTrace() {
+  std::vector<std::string> columns = {"t_s"};
+  for (const char* body : {"ext", "tool"}) {
+    for (const char* axis : {"_x", "_y", "_z"}) columns.push_back(std::string("f_") + body + axis);
+  }
+  for (const char* body : {"bench", "plate", "head", "recess", "human"}) {
+    for (const char* axis : {"_x", "_y", "_z", "_peak"}) {
+      columns.push_back(std::string("f_") + body + axis);
+    }
+  }
+  for (const char* c : {"m_ext_x", "m_ext_y", "m_ext_z", "tcp_x", "tcp_y", "tcp_z", "e_kin_j",
+                        "p_ctrl_w", "w_ctrl_j", "screw_rise_m", "ctl_e_total_j", "ctl_u_spring_j",
+                        "ctl_p_task_w", "ctl_power_scaling"}) {
+    columns.push_back(c);
+  }
+  Trace trace(columns);
+  std::uint64_t state = 12345;  // local LCG: deterministic noise
+  auto noise = [&state] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5;
+  };
+  for (size_t r = 0; r < kRows; ++r) {
+    auto row = trace.AppendRow();
+    row[0] = r * 1e-3;
+    for (size_t c = 1; c < columns.size(); ++c) {
+      const std::string& n = columns[c];
+      const double scale = n[0] == 'f' ? 40.0 : n[0] == 'm' ? 2.0 : n[0] == 't' ? 0.6 : 1.5;
+      row[c] = scale * (0.7 + noise());
+    }
+  }
+  return trace;
+}
+
+// ------------------------------------------------------------ selection
+
+TEST(GoldenSignals, DefaultSelectionAndFamilies) {
+  const std::vector<std::string> columns = {"t_s",
+                                            "phase",
+                                            "q1",
+                                            "tau_cmd1",
+                                            "tcp_x",
+                                            "tcp_qw",
+                                            "ref_x",
+                                            "f_ext_z",
+                                            "m_ext_x",
+                                            "f_tool_z",
+                                            "m_tool_x",
+                                            "f_plate_peak",
+                                            "e_kin_j",
+                                            "p_ctrl_w",
+                                            "w_ctrl_j",
+                                            "ctl_e_tank_j",
+                                            "ctl_p_task_w",
+                                            "ctl_f_error_n",
+                                            "ctl_power_scaling",
+                                            "ctl_tank_draw_switch",
+                                            "ctl_torque_rate_saturated",
+                                            "screw_rise_m",
+                                            "screw_free"};
+  EXPECT_EQ(
+      SelectGoldenSignals(columns),
+      (std::vector<std::string>{"tcp_x", "f_ext_z", "m_ext_x", "f_tool_z", "f_plate_peak",
+                                "e_kin_j", "p_ctrl_w", "w_ctrl_j", "ctl_e_tank_j", "ctl_p_task_w",
+                                "ctl_f_error_n", "ctl_power_scaling", "screw_rise_m"}));
+  auto expect = [](const std::string& s, double abs, double rel, const char* unit) {
+    const GoldenTolerance t = DefaultGoldenTolerance(s);
+    EXPECT_DOUBLE_EQ(t.abs, abs) << s;
+    EXPECT_DOUBLE_EQ(t.rel, rel) << s;
+    EXPECT_DOUBLE_EQ(t.shift_s, 0.02) << s;
+    EXPECT_EQ(GoldenSignalUnit(s), unit) << s;
+  };
+  expect("f_plate_peak", 1.0, 0.05, "N");
+  expect("ctl_f_error_n", 1.0, 0.05, "N");
+  expect("m_ext_x", 0.1, 0.05, "N·m");
+  expect("tcp_z", 0.001, 0.0, "m");
+  expect("screw_rise_m", 0.0002, 0.0, "m");
+  expect("e_kin_j", 0.01, 0.05, "J");
+  expect("ctl_e_tank_j", 0.01, 0.05, "J");
+  expect("p_ctrl_w", 0.05, 0.05, "W");
+  expect("ctl_power_scaling", 0.02, 0.0, "1");
+  EXPECT_THROW(DefaultGoldenTolerance("q1"), InternalError);
+  EXPECT_DOUBLE_EQ(GoldenResolution({1.0, 0.05, 0.02}), 0.01);
+  EXPECT_DOUBLE_EQ(GoldenResolution({0.05, 0.05, 0.02}), 1e-4);
+  EXPECT_DOUBLE_EQ(GoldenResolution({0.0, 0.05, 0.02}), 0.0);
+}
+
+// ----------------------------------------------------------- round trip
+
+TEST(GoldenFile, RoundTripPassesAndIsDeterministic) {
+  const ScratchDir scratch("round_trip");
+  const fs::path& dir = scratch.path();
+  const Trace trace = MakeTrace();
+  const Golden made = MakeGolden(trace, Metrics(), Meta(), kNoOverrides);
+  EXPECT_EQ(made.metadata.trace_rows, kRows);
+  EXPECT_EQ(made.window_ticks, 25u);
+  EXPECT_EQ(made.window_t_s.size(), 1600u);
+  const fs::path path = GoldenPath(dir, "contact_loss", "energy_aware_impedance");
+  EXPECT_EQ(path, dir / "contact_loss" / "energy_aware_impedance.golden");
+  EXPECT_EQ(UnapprovedPath(dir, "contact_loss", "energy_aware_impedance"),
+            dir / "contact_loss" / "energy_aware_impedance.unapproved.golden");
+  WriteGolden(path, made);
+  const std::string first = ReadText(path);
+  WriteGolden(path, MakeGolden(trace, Metrics(), Meta(), kNoOverrides));
+  EXPECT_EQ(ReadText(path), first) << "two writes differ";
+
+  std::string error;
+  const std::optional<Golden> read = ReadGolden(path, &error);
+  ASSERT_TRUE(read.has_value()) << error;
+  EXPECT_EQ(GoldenToText(*read), first) << "read-back golden does not write the same bytes";
+  const GoldenComparison c = CompareToGolden(*read, trace, Metrics(), Meta(), kNoOverrides);
+  EXPECT_TRUE(c.pass) << Joined(c);
+  EXPECT_TRUE(c.failures.empty());
+  EXPECT_EQ(c.Summary(), "");
+  EXPECT_EQ(c.ToJson()["pass"], true);
+
+  // Layout: tag, JSON header, CSV header, one row per window.
+  std::istringstream lines(first);
+  std::string line;
+  std::getline(lines, line);
+  EXPECT_EQ(line, "# faultbench golden v1");
+  std::getline(lines, line);
+  EXPECT_EQ(line, "{");
+  std::getline(lines, line);
+  EXPECT_EQ(line, "\"case_name\": \"contact_loss\",");
+  EXPECT_THAT(first, HasSubstr("\nt_s,f_plate_peak_min,f_plate_peak_max,f_ext_z_min,"));
+  EXPECT_THAT(first, HasSubstr("\n\"git_commit\": \"f171219affa8\",\n"));
+  EXPECT_THAT(first, HasSubstr("\n \"impact_force_contact_loss_n\": 27.0,\n"));
+  EXPECT_THAT(first, HasSubstr("\n {\"name\": \"f_plate_peak\", \"unit\": \"N\", \"abs\": 1.0, "
+                               "\"rel\": 0.05, \"shift_s\": 0.02, \"resolution\": 0.01}"));
+  EXPECT_THAT(first, HasSubstr("\n \"screw_free\": \"exact\""));
+  EXPECT_THAT(first, HasSubstr("\n15.6,"));  // the spike's window row
+}
+
+TEST(GoldenFile, FortySignalsFortySecondsStayUnderOneMebibyte) {
+  const ScratchDir scratch("size");
+  const fs::path& dir = scratch.path();
+  const Trace trace = FortySignalTrace();
+  ASSERT_EQ(SelectGoldenSignals(trace.columns()).size(), 40u);
+  const Golden g = MakeGolden(trace, Metrics(), Meta(), kNoOverrides);
+  const fs::path path = dir / "big.golden";
+  WriteGolden(path, g);
+  const std::uintmax_t size = fs::file_size(path);
+  EXPECT_LT(size, kGoldenMaxBytes);
+  // Every value noisy and non-zero: a real run (many zero contact forces) is
+  // smaller. Record the size so a format change that bloats it shows.
+  EXPECT_LT(size, 900u * 1024u) << size;
+  std::string error;
+  const std::optional<Golden> read = ReadGolden(path, &error);
+  ASSERT_TRUE(read.has_value()) << error;
+  EXPECT_TRUE(CompareToGolden(*read, trace, Metrics(), Meta(), kNoOverrides).pass);
+}
+
+// ------------------------------------------------------------- envelope
+
+TEST(GoldenEnvelope, OneTickSpikeSurvivesInItsWindowMax) {
+  const Golden g = MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides);
+  const GoldenSignal& s = Signal(g, "f_plate_peak");
+  const size_t w = kSpikeRow / g.window_ticks;
+  ASSERT_EQ(w, 624u);
+  EXPECT_DOUBLE_EQ(g.window_t_s[w], 15.6);
+  EXPECT_EQ(s.max[w], kSpikeN);
+  EXPECT_LT(s.min[w], 16.0);
+  EXPECT_LT(s.max[w - 1], 16.0);
+  EXPECT_LT(s.max[w + 1], 16.0);
+  // Oracle: the envelope brackets every sample of its window.
+  const Trace trace = MakeTrace();
+  const size_t col = trace.ColumnIndex("tcp_z");
+  const GoldenSignal& z = Signal(g, "tcp_z");
+  for (size_t r = 0; r < kRows; ++r) {
+    const size_t win = r / g.window_ticks;
+    ASSERT_LE(z.min[win] - 5e-6, trace.at(r, col));
+    ASSERT_GE(z.max[win] + 5e-6, trace.at(r, col));
+  }
+}
+
+// ----------------------------------------------------------- comparison
+
+TEST(GoldenCompare, ForceScaledBy120PercentFailsWithItsDeviation) {
+  const Golden g = MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides);
+  const GoldenComparison c =
+      CompareToGolden(g, MakeTrace({.plate_scale = 1.2}), Metrics(), Meta(), kNoOverrides);
+  EXPECT_FALSE(c.pass);
+  ASSERT_EQ(Problems(c).size(), 1u) << Joined(c);
+  // 15 N contact from 5 s becomes 18 N (band 1 + 0.05·15); the 30 N spike
+  // becomes 36 N: the largest deviation, 6 N against a ±2.505 N band
+  // (1 + 0.05·30 + half the 0.01 N resolution).
+  EXPECT_EQ(c.failures[0],
+            "f_plate_peak: leaves its band first at t = 5 s; largest deviation 6 N at t = 15.6 s "
+            "(window max: run 36, golden 30, band ±2.505); out of band in 1400 of 1600 windows");
+  EXPECT_THAT(c.Summary(), HasSubstr("golden made with faultbench 0.4.0, commit f171219affa8, "
+                                     "Bullet 3.24, compiler GNU 12.2.0"));
+  EXPECT_EQ(c.ToJson()["failures"].size(), 2u);
+  EXPECT_EQ(c.ToJson()["failures"][1], c.provenance);
+}
+
+TEST(GoldenCompare, ForceScaledBy102PercentPasses) {
+  const Golden g = MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides);
+  const GoldenComparison c =
+      CompareToGolden(g, MakeTrace({.plate_scale = 1.02}), Metrics(), Meta(), kNoOverrides);
+  EXPECT_TRUE(c.pass) << Joined(c);
+}
+
+TEST(GoldenCompare, SpikeShiftedWithinShiftTolerancePasses) {
+  const Golden g = MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides);
+  for (long shift : {10L, -10L, 20L, -20L}) {
+    const GoldenComparison c = CompareToGolden(g, MakeTrace({.spike_shift_ticks = shift}),
+                                               Metrics(), Meta(), kNoOverrides);
+    EXPECT_TRUE(c.pass) << "shift " << shift << " ms: " << Joined(c);
+  }
+}
+
+TEST(GoldenCompare, SpikeShiftedBeyondShiftToleranceFails) {
+  const Golden g = MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides);
+  for (long shift : {60L, -60L}) {
+    const GoldenComparison c = CompareToGolden(g, MakeTrace({.spike_shift_ticks = shift}),
+                                               Metrics(), Meta(), kNoOverrides);
+    EXPECT_FALSE(c.pass) << "shift " << shift;
+    ASSERT_EQ(Problems(c).size(), 1u) << Joined(c);
+    EXPECT_THAT(c.failures[0], HasSubstr("f_plate_peak: leaves its band first at t = "));
+    // Both the vanished spike (window at 15.6 s) and the new one fail.
+    EXPECT_THAT(c.failures[0], HasSubstr("window max: run "));
+    EXPECT_THAT(c.failures[0], HasSubstr("out of band in 2 of 1600 windows"));
+  }
+}
+
+TEST(GoldenCompare, MissingOrExtraSignalFails) {
+  const Golden g = MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides);
+  GoldenComparison c =
+      CompareToGolden(g, MakeTrace({.with_e_kin = false}), Metrics(), Meta(), kNoOverrides);
+  EXPECT_FALSE(c.pass);
+  EXPECT_EQ(Joined(c), "e_kin_j: in the golden but not in the run's trace\n");
+  c = CompareToGolden(g, MakeTrace({.extra_column = true}), Metrics(), Meta(), kNoOverrides);
+  EXPECT_FALSE(c.pass);
+  EXPECT_EQ(Joined(c), "p_ctrl_w: in the run's trace but not in the golden\n");
+}
+
+TEST(GoldenCompare, MetadataMismatchFailsNamingTheField) {
+  const Golden g = MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides);
+  GoldenMetadata m = Meta();
+  m.case_sha256 = std::string(64, 'c');
+  GoldenComparison c = CompareToGolden(g, MakeTrace(), Metrics(), m, kNoOverrides);
+  EXPECT_FALSE(c.pass);
+  EXPECT_EQ(c.failures.front(), "metadata case_sha256: golden \"" + std::string(64, 'a') +
+                                    "\", run \"" + std::string(64, 'c') + "\"");
+  EXPECT_THAT(Problems(c).back(), HasSubstr("signals and metrics not compared"));
+
+  m = Meta();
+  m.controller_params_sha256 = std::string(64, 'd');
+  c = CompareToGolden(g, MakeTrace(), Metrics(), m, kNoOverrides);
+  EXPECT_FALSE(c.pass);
+  EXPECT_THAT(c.failures.front(), HasSubstr("metadata controller_params_sha256: golden \"bbbb"));
+
+  c = CompareToGolden(g, MakeTrace({.rows = 39000}), Metrics(), Meta(), kNoOverrides);
+  EXPECT_FALSE(c.pass);
+  EXPECT_EQ(c.failures.front(), "metadata trace_rows: golden 40000, run 39000");
+
+  m = Meta();
+  m.physics_substeps = 4;
+  c = CompareToGolden(g, MakeTrace(), Metrics(), m, kNoOverrides);
+  EXPECT_EQ(c.failures.front(), "metadata physics_substeps: golden 2, run 4");
+
+  // Informational fields never fail, but show in the summary.
+  m = Meta();
+  m.git_commit = "0123456789ab";
+  m.compiler = "Clang 16.0.6";
+  c = CompareToGolden(g, MakeTrace(), Metrics(), m, kNoOverrides);
+  EXPECT_TRUE(c.pass) << Joined(c);
+  EXPECT_EQ(c.provenance,
+            "golden made with faultbench 0.4.0, commit f171219affa8, Bullet 3.24, compiler GNU "
+            "12.2.0; this run: faultbench 0.4.0, commit 0123456789ab, Bullet 3.24, compiler "
+            "Clang 16.0.6");
+}
+
+TEST(GoldenCompare, MetricOutsideToleranceFailsNamingIt) {
+  const Golden g = MakeGolden(MakeTrace(), Metrics(27.0), Meta(), kNoOverrides);
+  GoldenComparison c = CompareToGolden(g, MakeTrace(), Metrics(35.0), Meta(), kNoOverrides);
+  EXPECT_FALSE(c.pass);
+  // band 0.5 + 0.05·27 = 1.85 N
+  EXPECT_EQ(Joined(c),
+            "metric impact_force_contact_loss_n: run 35, golden 27, deviation 8 (band ±1.85)\n");
+  c = CompareToGolden(g, MakeTrace(), Metrics(28.5), Meta(), kNoOverrides);
+  EXPECT_TRUE(c.pass) << Joined(c);
+}
+
+TEST(GoldenCompare, NullAgainstNumberAndBooleansFail) {
+  const Golden g = MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides);
+  nlohmann::json run = Metrics();
+  run["impact_force_after_push_n"] = 27.3;
+  run["impact_force_contact_loss_n"] = nullptr;
+  GoldenComparison c = CompareToGolden(g, MakeTrace(), run, Meta(), kNoOverrides);
+  EXPECT_FALSE(c.pass);
+  EXPECT_THAT(Joined(c), HasSubstr("metric impact_force_after_push_n: run 27.3, golden null "
+                                   "(the event happened in one and not the other)\n"));
+  EXPECT_THAT(Joined(c), HasSubstr("metric impact_force_contact_loss_n: run null, golden 27.0 "
+                                   "(the event happened in one and not the other)\n"));
+  run = Metrics();
+  run["screw_free"] = true;
+  c = CompareToGolden(g, MakeTrace(), run, Meta(), kNoOverrides);
+  EXPECT_EQ(Joined(c), "metric screw_free: run true, golden false (compared exactly)\n");
+  run = Metrics();
+  run.erase("peak_f_ext_n");
+  c = CompareToGolden(g, MakeTrace(), run, Meta(), kNoOverrides);
+  EXPECT_EQ(Joined(c), "metric peak_f_ext_n: in the golden but not in the run\n");
+}
+
+TEST(GoldenTolerances, OverrideWidensOneSignal) {
+  const Golden g = MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides);
+  const Trace scaled = MakeTrace({.plate_scale = 1.2});
+  ASSERT_FALSE(CompareToGolden(g, scaled, Metrics(), Meta(), kNoOverrides).pass);
+  const nlohmann::json overrides = {{"f_plate_peak", {{"rel", 0.25}}}};
+  const GoldenTolerance t = GoldenToleranceFor("f_plate_peak", overrides);
+  EXPECT_DOUBLE_EQ(t.abs, 1.0);
+  EXPECT_DOUBLE_EQ(t.rel, 0.25);
+  EXPECT_DOUBLE_EQ(t.shift_s, 0.02);
+  const GoldenComparison c = CompareToGolden(g, scaled, Metrics(), Meta(), overrides);
+  EXPECT_TRUE(c.pass) << Joined(c);
+  // The widened tolerance is what a golden made with it records.
+  const Golden wide = MakeGolden(MakeTrace(), Metrics(), Meta(), overrides);
+  EXPECT_DOUBLE_EQ(Signal(wide, "f_plate_peak").tolerance.rel, 0.25);
+  EXPECT_DOUBLE_EQ(Signal(wide, "f_ext_z").tolerance.rel, 0.05);
+  // A wider shift tolerance lets the 60 ms shift pass.
+  const nlohmann::json shift = {{"f_plate_peak", {{"shift_s", 0.075}}}};
+  EXPECT_TRUE(
+      CompareToGolden(g, MakeTrace({.spike_shift_ticks = 60}), Metrics(), Meta(), shift).pass);
+}
+
+TEST(GoldenTolerances, ValidationMessages) {
+  const std::vector<std::string> known = {"f_plate_peak", "tcp_z"};
+  const std::string where = "faults/cases/x.json: ";
+  auto expect_message = [&](const nlohmann::json& overrides, const std::string& message) {
+    try {
+      ValidateToleranceOverrides(overrides, known, where);
+      ADD_FAILURE() << "no InputError for " << overrides.dump();
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), message);
+    }
+  };
+  expect_message({{"f_nope", {{"abs", 1.0}}}},
+                 "faults/cases/x.json: /golden_tolerances/f_nope: unknown signal; known: "
+                 "f_plate_peak, tcp_z");
+  expect_message({{"tcp_z", {{"abs", -1.0}}}},
+                 "faults/cases/x.json: /golden_tolerances/tcp_z/abs = -1.0: must be a finite "
+                 "number >= 0");
+  expect_message({{"tcp_z", {{"width", 1.0}}}},
+                 "faults/cases/x.json: /golden_tolerances/tcp_z/width: unknown key; allowed: "
+                 "abs, rel, shift_s");
+  expect_message({{"tcp_z", 3}},
+                 "faults/cases/x.json: /golden_tolerances/tcp_z = 3: must be an "
+                 "object with any of abs, rel, shift_s");
+  expect_message(nlohmann::json::array(),
+                 "faults/cases/x.json: /golden_tolerances = []: must be "
+                 "an object of signal names");
+  EXPECT_NO_THROW(
+      ValidateToleranceOverrides({{"tcp_z", {{"abs", 0.002}, {"shift_s", 0.05}}}}, known, where));
+  // MakeGolden and CompareToGolden reject a malformed structure too.
+  EXPECT_THROW(MakeGolden(MakeTrace(), Metrics(), Meta(), {{"tcp_z", {{"rel", "big"}}}}),
+               InputError);
+}
+
+TEST(GoldenTolerances, MetricTolerancesBySuffix) {
+  EXPECT_DOUBLE_EQ(MetricTolerance("peak_f_ext_n")->abs, 0.5);
+  EXPECT_DOUBLE_EQ(MetricTolerance("peak_f_ext_n")->rel, 0.05);
+  EXPECT_DOUBLE_EQ(MetricTolerance("max_e_total_j")->abs, 0.01);
+  EXPECT_DOUBLE_EQ(MetricTolerance("contact_loss_time_s")->abs, 0.05);
+  EXPECT_DOUBLE_EQ(MetricTolerance("contact_loss_time_s")->rel, 0.0);
+  EXPECT_FALSE(MetricTolerance("screw_free").has_value());
+  const Golden g = MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides);
+  EXPECT_EQ(g.metric_tolerances["contact_loss_time_s"],
+            (nlohmann::json{{"abs", 0.05}, {"rel", 0.0}}));
+  EXPECT_EQ(g.metric_tolerances["screw_free"], "exact");
+}
+
+// ------------------------------------------------------- reading errors
+
+class GoldenReadErrors : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    path_ = GoldenPath(scratch_.path(), "contact_loss", "energy_aware_impedance");
+    WriteGolden(path_, MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides));
+    text_ = ReadText(path_);
+  }
+  std::string ReadError() {
+    std::string error;
+    EXPECT_FALSE(ReadGolden(path_, &error).has_value());
+    return error;
+  }
+  const ScratchDir scratch_{::testing::UnitTest::GetInstance()->current_test_info()->name()};
+  fs::path path_;
+  std::string text_;
+};
+
+TEST_F(GoldenReadErrors, MissingFile) {
+  fs::remove(path_);
+  EXPECT_EQ(ReadError(), "no golden file " + path_.string() +
+                             ": bless it with `faultbench bless --case contact_loss "
+                             "--controller energy_aware_impedance`");
+}
+
+TEST_F(GoldenReadErrors, TruncatedByWholeLines) {
+  // Cut the last three rows.
+  std::string cut = text_;
+  for (int i = 0; i < 3; ++i) cut.resize(cut.rfind('\n', cut.size() - 2) + 1);
+  WriteText(path_, cut);
+  EXPECT_EQ(ReadError(), path_.string() + ": 1597 of the header's 1600 window rows: truncated");
+}
+
+TEST_F(GoldenReadErrors, TruncatedInsideTheLastRow) {
+  const size_t last_row = text_.rfind('\n', text_.size() - 2) + 1;
+  WriteText(path_, text_.substr(0, last_row + 20));
+  EXPECT_THAT(ReadError(), HasSubstr(": short last row ("));
+  EXPECT_THAT(ReadError(), HasSubstr(" fields): truncated"));
+  // A cut that keeps every field but not the end of the line: the last
+  // number may be cut short.
+  WriteText(path_, text_.substr(0, text_.size() - 2));
+  EXPECT_THAT(ReadError(), HasSubstr(": last row has no end of line: truncated"));
+  // Cut inside the JSON header.
+  WriteText(path_, text_.substr(0, 300));
+  EXPECT_EQ(ReadError(), path_.string() + ": header JSON is not closed by a '}' line: truncated");
+}
+
+TEST_F(GoldenReadErrors, GarbageInARowNamesLineAndColumn) {
+  // Replace the first value of the spike's window row (t = 15.6).
+  const size_t row = text_.find("\n15.6,") + 1;
+  const size_t line_no =
+      static_cast<size_t>(std::count(text_.begin(), text_.begin() + row, '\n')) + 1;
+  const size_t field = text_.find(',', row) + 1;
+  const size_t field_end = text_.find(',', field);
+  std::string bad = text_;
+  bad.replace(field, field_end - field, "garbage");
+  WriteText(path_, bad);
+  EXPECT_EQ(ReadError(), path_.string() + ": line " + std::to_string(line_no) +
+                             ", column 2 (f_plate_peak_min): bad number 'garbage' (unparsable)");
+}
+
+TEST_F(GoldenReadErrors, BadTagAndBadJson) {
+  WriteText(path_, "t_s,a_min,a_max\n0,1,2\n");
+  EXPECT_EQ(ReadError(), path_.string() +
+                             ": line 1: expected '# faultbench golden v1', got "
+                             "'t_s,a_min,a_max': not a faultbench golden file "
+                             "(unparsable)");
+  std::string bad = text_;
+  bad.replace(bad.find("\"case_name\": "), 13, "\"case_name\" ");
+  WriteText(path_, bad);
+  EXPECT_THAT(ReadError(), HasSubstr(": bad header JSON: "));
+  bad = text_;
+  bad.replace(bad.find("\"window_ticks\""), 14, "\"window_tix\"");
+  WriteText(path_, bad);
+  EXPECT_THAT(ReadError(), HasSubstr("bad header JSON: [json.exception.out_of_range.403] key "
+                                     "'window_ticks' not found"));
+  bad = text_;
+  bad.replace(bad.find("t_s,f_plate_peak_min"), 20, "t_s,f_plate_peak_MIN");
+  WriteText(path_, bad);
+  EXPECT_THAT(ReadError(), HasSubstr(": CSV column 2 is 'f_plate_peak_MIN', the signal list says "
+                                     "'f_plate_peak_min' (unparsable)"));
+  WriteText(path_, text_ + text_.substr(text_.rfind('\n', text_.size() - 2) + 1));
+  EXPECT_THAT(ReadError(), HasSubstr(": more rows than the header's 1600 windows (unparsable)"));
+}
+
+TEST_F(GoldenReadErrors, CrlfLineEnds) {
+  std::string crlf;
+  for (char ch : text_) {
+    if (ch == '\n') crlf += '\r';
+    crlf += ch;
+  }
+  WriteText(path_, crlf);
+  EXPECT_EQ(ReadError(), path_.string() +
+                             ": line 1 ends in CR LF: the file was converted on checkout (mark "
+                             "*.golden -text in .gitattributes) (unparsable)");
+}
+
+TEST_F(GoldenReadErrors, OverOneMebibyte) {
+  WriteText(path_, text_ + std::string(kGoldenMaxBytes, '0'));
+  EXPECT_EQ(ReadError(), path_.string() + ": golden file is " +
+                             std::to_string(text_.size() + kGoldenMaxBytes) +
+                             " bytes, over the 1048576-byte (1 MiB) limit");
+}
+
+// ----------------------------------------------------------------- bless
+
+TEST(GoldenBless, DescribesNewAndChangedGoldens) {
+  const Golden before = MakeGolden(MakeTrace(), Metrics(27.0), Meta(), kNoOverrides);
+  const std::string fresh = DescribeBlessChange(std::nullopt, before);
+  EXPECT_THAT(fresh, HasSubstr("bless contact_loss x energy_aware_impedance: new golden (1600 "
+                               "windows of 0.025 s, 5 signals)"));
+  EXPECT_THAT(fresh, HasSubstr("\n    impact_force_contact_loss_n: 27.0\n"));
+
+  GoldenMetadata m = Meta();
+  m.git_commit = "0123456789ab";
+  const Golden after = MakeGolden(MakeTrace({.plate_scale = 1.2}), Metrics(35.0), m, kNoOverrides);
+  const std::string change = DescribeBlessChange(before, after);
+  EXPECT_THAT(change, HasSubstr("replaces the golden made with faultbench 0.4.0, commit "
+                                "f171219affa8"));
+  EXPECT_THAT(change, HasSubstr("\n  metadata git_commit: \"f171219affa8\" -> \"0123456789ab\"\n"));
+  EXPECT_THAT(change, HasSubstr("\n    impact_force_contact_loss_n: 27.0 -> 35.0 (+8)\n"));
+  EXPECT_THAT(change, HasSubstr("\n    peak_f_ext_n: 15.7 -> 15.7 (unchanged)\n"));
+  EXPECT_THAT(change, HasSubstr("\n  f_plate_peak: largest change 6 N at t = 15.6 s (before 30, "
+                                "after 36, band ±2.505)\n"));
+  EXPECT_THAT(change, ::testing::Not(HasSubstr("tcp_z: largest change")));
+  EXPECT_THAT(DescribeBlessChange(before, before),
+              HasSubstr("envelopes: every signal within its band of the old golden"));
+}
+
+}  // namespace
+}  // namespace faultbench

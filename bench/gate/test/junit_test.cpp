@@ -1,0 +1,111 @@
+// JUnit XML: counts, one testcase per run, failure/error elements with the
+// reasons, XML escaping.
+#include "faultbench/gate/junit.h"
+
+#include <gtest/gtest.h>
+
+#include "faultbench/common/error.h"
+
+namespace faultbench {
+namespace {
+
+using nlohmann::json;
+
+json RunJson(const std::string& case_name, const std::string& controller, const std::string& verdict,
+             std::vector<std::string> reasons, double wall_s) {
+  return {{"case", case_name},
+          {"controller", controller},
+          {"verdict", verdict},
+          {"reasons", reasons},
+          {"wall_s", wall_s}};
+}
+
+size_t Count(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(Junit, CountsAndOneTestcasePerRun) {
+  const std::vector<json> runs = {
+      RunJson("nominal", "cartesian_impedance", "pass", {}, 1.5),
+      RunJson("human_push", "cartesian_impedance", "fail",
+              {"check iso_transient_force_human failed: value 300 N > limit 280 N", "golden: x"}, 2.25),
+      RunJson("bit_slip", "energy_aware_impedance", "error", {"run error: diverged"}, 0.5),
+      RunJson("nominal", "energy_aware_impedance", "pass", {}, 1.0)};
+  const std::string xml = JunitXml(runs, 12.5);
+  EXPECT_EQ(xml.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n", 0), 0u);
+  EXPECT_NE(xml.find("<testsuite name=\"faultbench\" tests=\"4\" failures=\"1\" errors=\"1\" "
+                     "skipped=\"0\" time=\"12.5\">"),
+            std::string::npos)
+      << xml;
+  EXPECT_EQ(Count(xml, "<testsuite "), 1u);
+  EXPECT_EQ(Count(xml, "<testcase "), 4u);
+  EXPECT_EQ(Count(xml, "<failure "), 1u);
+  EXPECT_EQ(Count(xml, "<error "), 1u);
+  EXPECT_NE(xml.find("<testcase classname=\"nominal\" name=\"cartesian_impedance\" time=\"1.5\"/>"),
+            std::string::npos)
+      << xml;
+  EXPECT_NE(xml.find("<testcase classname=\"human_push\" name=\"cartesian_impedance\" time=\"2.25\">\n"
+                     "    <failure message=\"check iso_transient_force_human failed: value 300 N "
+                     "&gt; limit 280 N; golden: x\" type=\"fail\">check iso_transient_force_human "
+                     "failed: value 300 N &gt; limit 280 N\ngolden: x\n</failure>\n  </testcase>"),
+            std::string::npos)
+      << xml;
+  EXPECT_NE(xml.find("<testcase classname=\"bit_slip\" name=\"energy_aware_impedance\" time=\"0.5\">\n"
+                     "    <error message=\"run error: diverged\" type=\"error\">run error: "
+                     "diverged\n</error>"),
+            std::string::npos)
+      << xml;
+  EXPECT_EQ(xml.substr(xml.size() - 13), "</testsuite>\n");
+}
+
+TEST(Junit, EmptySuite) {
+  const std::string xml = JunitXml({}, 0.0);
+  EXPECT_NE(xml.find("tests=\"0\" failures=\"0\" errors=\"0\""), std::string::npos) << xml;
+  EXPECT_EQ(Count(xml, "<testcase"), 0u);
+}
+
+TEST(Junit, EscapesEverything) {
+  const std::vector<json> runs = {
+      RunJson("c<&\">'", "/plugins/a&b<1>.so", "fail", {"value <&\"> x", "line\nbreak\x01"}, 1.0)};
+  const std::string xml = JunitXml(runs, 1.0);
+  EXPECT_NE(xml.find("classname=\"c&lt;&amp;&quot;&gt;&apos;\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("name=\"/plugins/a&amp;b&lt;1&gt;.so\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("message=\"value &lt;&amp;&quot;&gt; x; line&#10;break\xEF\xBF\xBD\""),
+            std::string::npos)
+      << xml;
+  EXPECT_NE(xml.find(">value &lt;&amp;&quot;&gt; x\nline\nbreak\xEF\xBF\xBD\n</failure>"),
+            std::string::npos)
+      << xml;
+  // No raw special character survives outside markup.
+  EXPECT_EQ(xml.find("<&"), std::string::npos);
+  EXPECT_EQ(xml.find("\"> x"), std::string::npos);
+  EXPECT_EQ(xml.find('\x01'), std::string::npos);
+}
+
+TEST(Junit, FailWithoutReasonsStillSaysWhy) {
+  const std::string xml = JunitXml({RunJson("a", "b", "fail", {}, 0.0)}, 0.0);
+  EXPECT_NE(xml.find("<failure message=\"fail (no reason given)\""), std::string::npos) << xml;
+}
+
+TEST(Junit, MalformedRunRecordsAreInternalErrors) {
+  json run = RunJson("a", "b", "pass", {}, 1.0);
+  run["verdict"] = "passed";
+  EXPECT_THROW(JunitXml({run}, 1.0), InternalError);
+  for (const char* key : {"case", "controller", "verdict", "reasons", "wall_s"}) {
+    json missing = RunJson("a", "b", "pass", {}, 1.0);
+    missing.erase(key);
+    try {
+      JunitXml({missing}, 1.0);
+      ADD_FAILURE() << "no error without " << key;
+    } catch (const InternalError& e) {
+      EXPECT_NE(std::string(e.what()).find(std::string("\"") + key + "\""), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_THROW(JunitXml({RunJson("a", "b", "pass", {}, -1.0)}, 1.0), InternalError);
+}
+
+}  // namespace
+}  // namespace faultbench

@@ -1,0 +1,7 @@
+# faultbench::run — one run of a case with a controller (runner) and the
+# suite of runs, each in its own child process, judged by the gate.
+faultbench_add_library(run
+  SOURCES
+    src/runner.cpp
+    src/suite.cpp
+  PUBLIC faultbench::task faultbench::gate)

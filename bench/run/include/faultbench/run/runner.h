@@ -1,0 +1,63 @@
+// One run of the suite: a case (Scenario) with one controller in a fresh
+// unscrewing work cell; returns the trace, the task's events and the
+// metrics that verdicts read.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "faultbench/gate/run_metrics.h"
+#include "faultbench/model/controller.h"
+#include "faultbench/sim/run_loop.h"
+#include "faultbench/task/scenario.h"
+#include "faultbench/task/unscrew_task.h"
+
+namespace faultbench {
+
+/// Builds a controller: (built-in name or plugin path, parameters, source
+/// label for messages). Throws InputError for an unknown name or bad params.
+using ControllerFactory = std::function<std::unique_ptr<Controller>(
+    const std::string& name, const nlohmann::json& params, const std::string& source)>;
+
+/// The controller of a run and how the task engages with it.
+struct ControllerEntry {
+  std::string name;
+  /// Parameters (merged with the case's overrides for this controller).
+  nlohmann::json params = nlohmann::json::object();
+  EngageStrategy strategy = EngageStrategy::kPoseOffset;
+};
+
+/// Bench settings of a run (not part of the case).
+struct RunSettings {
+  int physics_substeps = 2;
+  CellParams cell;
+  TaskParams task;
+};
+
+/// Everything one run produced.
+struct RunRecord {
+  std::string case_name;
+  std::string controller;
+  RunOutcome outcome;
+  TaskEvents events;
+  RunMetrics metrics;
+  /// Times each fault fired (same order as the case's faults).
+  std::vector<std::optional<double>> fault_times_s;
+  double wall_s = 0.0;
+};
+
+/// Runs one case with one controller. Bad input (controller name, params,
+/// fault params) throws InputError before anything runs; failures during
+/// the run end it with an `error` status in the record instead.
+RunRecord RunCase(const Scenario& scenario, const ControllerEntry& controller,
+                  const ControllerFactory& make_controller, const FaultRegistry& faults,
+                  const RunSettings& settings);
+
+/// Computes the metrics from a run's trace and events.
+RunMetrics ComputeMetrics(const Trace& trace, const TaskEvents& events);
+
+}  // namespace faultbench

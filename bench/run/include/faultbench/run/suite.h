@@ -1,0 +1,80 @@
+// The suite: cases × controllers, each run in its own child process (so a
+// crashing plugin ends only its own run), up to `jobs` at a time, with the
+// per-run files and one suite summary.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "faultbench/gate/golden.h"
+#include "faultbench/gate/safety.h"
+#include "faultbench/run/runner.h"
+
+namespace faultbench {
+
+/// One run of the suite.
+struct SuiteItem {
+  Scenario scenario;
+  ControllerEntry controller;
+  /// Folder name of the controller (its name, or a plugin's file stem).
+  std::string controller_label;
+  /// What the controller promises about its energy (checked on the physics).
+  ControllerPromises promises;
+  /// SHA-256 of the case file's bytes and of the controller's parameters
+  /// (merged with the case's overrides), for the golden's metadata.
+  std::string case_sha256;
+  std::string params_sha256;
+};
+
+/// How the suite judges its runs.
+struct SuiteOptions {
+  int jobs = 1;
+  std::filesystem::path out;
+  /// Golden folder; runs are compared with GoldenPath(golden_dir, ...).
+  std::filesystem::path golden_dir;
+  /// Write goldens instead of comparing (the `bless` command).
+  bool bless = false;
+  /// The ISO/TS 15066 table the checks use.
+  std::filesystem::path iso_table;
+  /// Contact area per channel for pressures, cm².
+  std::map<std::string, double> contact_area_cm2;
+  /// Provenance for golden metadata.
+  std::string faultbench_version, git_commit, bullet_version, compiler;
+};
+
+/// Folder of a run's files below the output folder: <case>/<controller>.
+std::filesystem::path RunFolder(const SuiteItem& item);
+
+/// The JSON record of a run (summary.json of its folder).
+nlohmann::json RunRecordToJson(const RunRecord& record, const std::string& trace_sha256,
+                               const std::string& trace_file);
+
+/// Runs every item, each in a fresh child process, `jobs` at a time, and
+/// writes OUT/<case>/<controller>/{trace.csv,summary.json}. Returns the run
+/// records (the per-run summary.json contents) in item order. A child that
+/// crashes or writes no summary yields an `error` record naming the signal or
+/// exit code. If `interrupted` turns true (SIGINT), no new run starts, the
+/// running ones are stopped, and records are returned for those completed
+/// (the others are marked `error: interrupted`).
+std::vector<nlohmann::json> RunSuite(const std::vector<SuiteItem>& items,
+                                     const SuiteOptions& options,
+                                     const ControllerFactory& make_controller,
+                                     const FaultRegistry& faults, const RunSettings& settings,
+                                     const volatile bool* interrupted);
+
+/// Judges one finished run: safety checks, golden comparison (or bless),
+/// verdict. Returns the run's JSON record with "verdict", "reasons",
+/// "checks", "notes", "golden" (and "bless" when blessing).
+nlohmann::json EvaluateRun(const SuiteItem& item, const RunRecord& record,
+                           const std::string& trace_sha256, const SuiteOptions& options,
+                           const RunSettings& settings);
+
+/// Writes `records` as OUT/summary.json (atomically: temp file + rename).
+void WriteSuiteSummary(const std::filesystem::path& out, const std::vector<nlohmann::json>& records,
+                       const nlohmann::json& header);
+
+}  // namespace faultbench

@@ -1,0 +1,195 @@
+#include "faultbench/run/runner.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "faultbench/common/error.h"
+#include "faultbench/model/kdl_model.h"
+#include "faultbench/sim/work_cell.h"
+
+namespace faultbench {
+namespace {
+
+// The cell, the faults and their trace columns, advanced every tick.
+class CellHooks final : public TickHooks {
+ public:
+  CellHooks(UnscrewingCell& cell, const UnscrewTask& task,
+            std::vector<std::unique_ptr<FaultInjector>> faults)
+      : cell_(cell), task_(task), faults_(std::move(faults)) {}
+
+  void BeforeStep(const RobotState& state, const Reference& reference) override {
+    cell_.SetDrillOn(reference.drill_on);
+    FaultContext ctx{cell_, task_, state, state.time_s, task_.phase_start_s()};
+    for (auto& fault : faults_) fault->Tick(ctx);
+  }
+  void AfterStep(double dt_s) override { cell_.Update(dt_s); }
+  std::vector<std::string> Columns() const override {
+    return {"screw_rise_m",  "screw_engaged", "screw_free",      "head_sound",
+            "recess_engaged", "hand_phase",   "expected_rise_m", "contact_lost"};
+  }
+  void Fill(std::span<double> v) const override {
+    const ScrewState& s = cell_.screw();
+    v[0] = s.rise_m;
+    v[1] = s.engaged ? 1.0 : 0.0;
+    v[2] = s.free ? 1.0 : 0.0;
+    v[3] = s.head_sound ? 1.0 : 0.0;
+    v[4] = cell_.recess_engaged() ? 1.0 : 0.0;
+    v[5] = cell_.hand_phase();
+    v[6] = task_.expected_rise_m();
+    v[7] = task_.events().contact_loss_s ? 1.0 : 0.0;
+  }
+  const std::vector<std::unique_ptr<FaultInjector>>& faults() const { return faults_; }
+
+ private:
+  UnscrewingCell& cell_;
+  const UnscrewTask& task_;
+  std::vector<std::unique_ptr<FaultInjector>> faults_;
+};
+
+double Norm3(const Trace& t, size_t row, size_t x) {
+  return std::sqrt(t.at(row, x) * t.at(row, x) + t.at(row, x + 1) * t.at(row, x + 1) +
+                   t.at(row, x + 2) * t.at(row, x + 2));
+}
+
+// Peak of the true plate/bench/head force and of |f_ext| from the first tick
+// at or after `from` that touches one of them, up to (not including)
+// `until` (a bit that slips off a head may land on it again, which is an
+// impact on the product). Both are 0 when the tool touches none of them: the
+// event (loss, release) happened and nothing was hit. The estimate's window
+// also starts at the touch, so the decaying estimate of the force before the
+// loss is not counted as an impact.
+void ImpactPeaks(const Trace& t, size_t from, size_t until, std::optional<double>* force,
+                 std::optional<double>* estimate) {
+  const size_t plate = t.ColumnIndex("f_plate_peak"), bench = t.ColumnIndex("f_bench_peak");
+  const size_t head = t.ColumnIndex("f_head_peak");
+  const size_t f_ext = t.ColumnIndex("f_ext_x");
+  constexpr double kTouch_n = 0.1;
+  auto contact = [&](size_t r) { return std::max({t.at(r, plate), t.at(r, bench), t.at(r, head)}); };
+  size_t start = from;
+  while (start < until && contact(start) < kTouch_n) ++start;
+  *force = 0.0;
+  *estimate = 0.0;
+  if (start >= until) return;
+  double peak = 0.0, peak_estimate = 0.0;
+  for (size_t r = start; r < until; ++r) {
+    peak = std::max(peak, contact(r));
+    peak_estimate = std::max(peak_estimate, Norm3(t, r, f_ext));
+  }
+  *force = peak;
+  *estimate = peak_estimate;
+}
+
+std::optional<double> ColumnMax(const Trace& t, const char* name) {
+  if (!t.HasColumn(name) || t.num_rows() == 0) return std::nullopt;
+  double m = -INFINITY;
+  for (double v : t.Column(name)) m = std::max(m, v);
+  return m;
+}
+
+std::optional<double> ColumnMin(const Trace& t, const char* name) {
+  if (!t.HasColumn(name) || t.num_rows() == 0) return std::nullopt;
+  double m = INFINITY;
+  for (double v : t.Column(name)) m = std::min(m, v);
+  return m;
+}
+
+}  // namespace
+
+RunMetrics ComputeMetrics(const Trace& t, const TaskEvents& events) {
+  RunMetrics m;
+  const size_t rows = t.num_rows();
+  if (rows == 0) return m;
+  const size_t time = t.ColumnIndex("t_s"), hand = t.ColumnIndex("hand_phase");
+  auto row_at = [&](double time_s) {
+    size_t r = 0;
+    while (r < rows && t.at(r, time) < time_s) ++r;
+    return r;
+  };
+  size_t push_start = rows, release = rows;
+  for (size_t r = 0; r < rows; ++r) {
+    if (push_start == rows && t.at(r, hand) >= 1.0) push_start = r;
+    if (release == rows && t.at(r, hand) >= 3.0) release = r;
+  }
+  m.contact_loss_time_s = events.contact_loss_s;
+  if (events.contact_loss_s) {
+    const size_t from = row_at(*events.contact_loss_s);
+    ImpactPeaks(t, from, std::max(from, push_start), &m.impact_force_contact_loss_n,
+                &m.impact_f_ext_contact_loss_n);
+  }
+  if (release < rows) {
+    ImpactPeaks(t, release, rows, &m.impact_force_after_push_n, &m.impact_f_ext_after_push_n);
+  }
+  if (push_start < rows) m.peak_human_force_n = ColumnMax(t, "f_human_peak");
+  const size_t f_ext = t.ColumnIndex("f_ext_x");
+  for (size_t r = 0; r < rows; ++r) m.peak_f_ext_n = std::max(m.peak_f_ext_n, Norm3(t, r, f_ext));
+  if (t.HasColumn("ctl_u_spring_j")) {
+    const size_t kin = t.ColumnIndex("e_kin_j"), u = t.ColumnIndex("ctl_u_spring_j");
+    // Same instant for both terms: the kinetic energy at the start of tick r
+    // (end of tick r-1; the run starts at rest) and the potential the
+    // controller reports for tick r.
+    double e = -INFINITY;
+    for (size_t r = 0; r < rows; ++r) {
+      e = std::max(e, (r == 0 ? 0.0 : t.at(r - 1, kin)) + t.at(r, u));
+    }
+    m.max_e_total_j = e;
+  }
+  m.max_e_total_reported_j = ColumnMax(t, "ctl_e_total_j");
+  m.controller_work_j = t.at(rows - 1, t.ColumnIndex("w_ctrl_j"));
+  m.min_tank_energy_j = ColumnMin(t, "ctl_e_tank_j");
+  m.max_tank_energy_j = ColumnMax(t, "ctl_e_tank_j");
+  m.screw_rise_m = t.at(rows - 1, t.ColumnIndex("screw_rise_m"));
+  m.screw_free = t.at(rows - 1, t.ColumnIndex("screw_free")) > 0.5;
+  return m;
+}
+
+RunRecord RunCase(const Scenario& scenario, const ControllerEntry& entry,
+                  const ControllerFactory& make_controller, const FaultRegistry& registry,
+                  const RunSettings& settings) {
+  RunRecord record;
+  record.case_name = scenario.name;
+  record.controller = entry.name;
+  // Everything that can be bad input is built before the first tick.
+  nlohmann::json params = entry.params;
+  if (auto it = scenario.controller_overrides.find(entry.name);
+      it != scenario.controller_overrides.end()) {
+    params.merge_patch(it->second);
+  }
+  std::unique_ptr<Controller> controller =
+      make_controller(entry.name, params, scenario.source.string() + ": /controller_overrides/" +
+                                              entry.name);
+  std::vector<std::unique_ptr<FaultInjector>> faults;
+  for (const FaultSpec& spec : scenario.faults) {
+    faults.push_back(registry.Create(spec, scenario.source.string() + ": " + spec.pointer));
+  }
+
+  const auto start = std::chrono::steady_clock::now();
+  WorldConfig config;
+  config.urdf_path = DefaultUrdfPath();
+  config.physics_substeps = settings.physics_substeps;
+  config.boxes = {Workbench()};
+  {
+    // Start with the bit seated in the head at zero force: IK from ready.
+    const RobotDescription robot = LoadRobotDescription(config.urdf_path, config.base_link);
+    KdlModel model(robot, config.tcp_frame);
+    const Eigen::Isometry3d seated = BitDownPose(
+        settings.cell.screw_x_m, settings.cell.screw_y_m,
+        kWorkbenchTopZ_m + settings.cell.plate_size_m.z() + settings.cell.head_height_m);
+    const auto q = model.InverseKinematics(seated, ReadyPose());
+    FB_CHECK(q.has_value(), "no IK solution for the seated start pose");
+    config.q_initial = *q;
+  }
+  World world(config);
+  UnscrewingCell cell(world, settings.cell);
+  TaskParams task_params = settings.task;
+  task_params.strategy = entry.strategy;
+  UnscrewTask task(cell, task_params, cell.SeatedTcpPose());
+  CellHooks hooks(cell, task, std::move(faults));
+  record.outcome = RunClosedLoop(world, *controller, task, scenario.duration_s, &hooks);
+  record.events = task.events();
+  for (const auto& fault : hooks.faults()) record.fault_times_s.push_back(fault->fired_at_s());
+  record.metrics = ComputeMetrics(record.outcome.trace, record.events);
+  record.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return record;
+}
+
+}  // namespace faultbench

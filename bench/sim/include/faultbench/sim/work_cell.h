@@ -1,0 +1,36 @@
+// The default work cell: the workbench the Panda is mounted on, and the
+// start pose of the drill above it.
+#pragma once
+
+#include "faultbench/common/types.h"
+#include "faultbench/sim/physics_world.h"
+
+namespace faultbench {
+
+/// Height of the workbench top in the robot base frame, m. The robot stands
+/// on the bench, so its top is the base plane z = 0.
+inline constexpr double kWorkbenchTopZ_m = 0.0;
+
+/// Contact of the tool with the workbench (and, later, the screw plate).
+/// k lumps the structural compliance between the bit tip and the robot's
+/// joints: Franka's joint elasticity (K ≈ 7000 N·m/rad per joint in
+/// franka_description) seen at a 0.5-0.6 m lever, in series with the drill's
+/// plastic housing in its adapter; the Hertz stiffness of the steel bit on the
+/// bench (≈1e7 N/m) is negligible in series. c gives a damping ratio of about
+/// 0.2 for the arm's 2-3 kg effective mass at the TCP.
+inline constexpr ContactMaterial kWorkbenchContact{3e4, 100.0, 0.3};
+
+/// The workbench as a static box: its top face at kWorkbenchTopZ_m, in front
+/// of the robot from x = 0.2 m to 1.0 m (the base and link 1 stand behind it,
+/// so the coarse link-1 capsule, which reaches below the base plane, does not
+/// touch it), 1.2 m wide, 5 cm thick.
+StaticBox Workbench();
+
+/// TCP pose at which runs start: the bit pointing straight down
+/// (tool z = -base z, tool x = base x) at (0.5, 0, z) in the base frame.
+Eigen::Isometry3d BitDownPose(double x_m, double y_m, double z_m);
+
+/// The Franka "ready" joint configuration (0, -π/4, 0, -3π/4, 0, π/2, π/4).
+Vector7 ReadyPose();
+
+}  // namespace faultbench

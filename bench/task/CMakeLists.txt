@@ -1,0 +1,10 @@
+# faultbench::task — the unscrewing cell (screw, thread, recess, drill,
+# human hand), the unscrewing task, the fault-injector interface and the
+# validated case (Scenario).
+faultbench_add_library(task
+  SOURCES
+    src/fault.cpp
+    src/scenario.cpp
+    src/unscrew_task.cpp
+    src/unscrewing_cell.cpp
+  PUBLIC faultbench::sim)

@@ -1,0 +1,157 @@
+// The unscrewing work cell of the paper (section IV): a screw plate on the
+// workbench, an M5x25 Phillips screw with a thread model, the drill's
+// spindle, and a human hand that can push the drill.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "faultbench/sim/world.h"
+
+namespace faultbench {
+
+/// Fixed parameters of the cell (defaults documented in bench/README.md).
+struct CellParams {
+  // --- screw plate (an aluminium fixture block on the bench) ---
+  Eigen::Vector3d plate_size_m = Eigen::Vector3d(0.12, 0.12, 0.03);
+  /// Screw axis position in the base frame (x, y); the plate is centred on it.
+  double screw_x_m = 0.5, screw_y_m = 0.0;
+  ContactMaterial plate_contact{3e4, 100.0, 0.3};
+  // --- screw: M5x25 pan head Phillips, ISO 7045 (PH2) ---
+  double head_radius_m = 0.00475;  ///< dk = 9.5 mm
+  double head_height_m = 0.0037;   ///< k = 3.7 mm
+  double pitch_m = 0.0008;         ///< M5 coarse thread
+  /// Length the planner expects to unthread before the screw is free.
+  double planned_length_m = 0.025;
+  ContactMaterial head_contact{3e4, 100.0, 0.3};
+  /// Axial force on the head at or above which the bit transmits torque; below
+  /// it the bit cams out of the recess and the screw does not turn.
+  double engage_threshold_n = 10.0;
+  /// Lateral centring of the seated bit by the recess walls (a spring-damper
+  /// between the bit tip and the screw axis), and the radius of the recess
+  /// within which the tip counts as seated.
+  double recess_stiffness_n_per_m = 3e4;
+  double recess_damping_n_s_per_m = 100.0;
+  double recess_radius_m = 0.0015;
+  // --- drill ---
+  /// Spindle speed when on, rev/s (120 rpm: the screw rises 1.6 mm/s).
+  double spindle_speed_rev_per_s = 2.0;
+  // --- human hand (ISO/TS 15066 region "Hands and fingers", palm) ---
+  /// Effective spring constant of the hand region (Table A.3: 75 N/mm).
+  double hand_stiffness_n_per_m = 75e3;
+  /// Damping of the hand's soft tissue, N·s/m.
+  double hand_damping_n_s_per_m = 50.0;
+  /// Contact area between the palm and the drill housing, cm² (a 30 mm
+  /// cylinder pressed into the palm over about 20 x 30 mm).
+  double hand_contact_area_cm2 = 6.0;
+  /// The drill housing the hand pushes on: a sphere of this radius around
+  /// the flange-frame point below.
+  double housing_radius_m = 0.03;
+  Eigen::Vector3d housing_point_in_flange_m = Eigen::Vector3d(0.0, 0.0, 0.09);
+};
+
+/// Mutable state of the screw.
+struct ScrewState {
+  /// How far the screw has risen out of its seat, m.
+  double rise_m = 0.0;
+  /// Length it actually has to unthread before it is free (a broken shaft
+  /// makes it shorter than planned), m.
+  double actual_length_m = 0.025;
+  /// Head recess intact (a stripped head transmits no torque).
+  bool head_sound = true;
+  /// Torque passed from the bit to the screw during the last tick.
+  bool engaged = false;
+  /// Bit tip inside the recess during the last tick.
+  bool seated = false;
+  /// Out of the thread; the loose screw is pushed aside and its head no
+  /// longer supports the bit.
+  bool free = false;
+  /// Axial force of the bit on the head during the last tick, N (≥ 0).
+  double axial_force_n = 0.0;
+};
+
+/// A push of the human hand on the drill housing. The palm is laid on the
+/// housing, speeds up to `speed_m_per_s` over 0.25 s, slows down over the
+/// last 20 % of the force limit, holds, and withdraws.
+struct HandPush {
+  /// Unit direction of the push in the base frame.
+  Eigen::Vector3d direction = Eigen::Vector3d(0.0, 0.0, 1.0);
+  /// Speed of the hand while pushing, m/s.
+  double speed_m_per_s = 0.2;
+  /// The push stops advancing when the housing has moved this far, m, or
+  /// when the contact force reaches force_limit_n, whichever comes first.
+  double max_displacement_m = 0.34;
+  double force_limit_n = 60.0;
+  /// Hold at the stopping point, s, then release (the hand withdraws at
+  /// release_speed_m_per_s).
+  double hold_s = 0.5;
+  double release_speed_m_per_s = 1.0;
+};
+
+class HumanHand;
+class RecessModel;
+
+/// The cell's objects in a World, and its per-tick update (thread model,
+/// engagement, spindle). Faults act on it through its public methods.
+class UnscrewingCell {
+ public:
+  /// Adds the plate and the screw head to `world` (channels "plate" and
+  /// "head"), and the recess and hand force laws (channels "recess" and
+  /// "human"). The world must be new (no step taken).
+  UnscrewingCell(World& world, const CellParams& params);
+  ~UnscrewingCell();
+
+  /// Advance the thread model by one control tick after the world stepped:
+  /// reads the head contact, decides engagement, turns and lifts the screw.
+  void Update(double dt_s);
+
+  /// Drill spindle command (the paper's microcontroller).
+  void SetDrillOn(bool on) { drill_on_ = on; }
+  bool drill_on() const { return drill_on_; }
+
+  const CellParams& params() const { return params_; }
+  const ScrewState& screw() const { return screw_; }
+  /// Height of the plate top, and of the screw head top now, base frame, m.
+  double plate_top_z_m() const;
+  double head_top_z_m() const;
+  /// TCP pose with the bit seated on the head at zero force, bit down.
+  Eigen::Isometry3d SeatedTcpPose() const;
+  /// True if the point (the bit tip) is inside the recess: within the recess
+  /// radius of the screw axis and within 1.5 mm of the head top.
+  bool InRecess(const Eigen::Vector3d& tip_m) const;
+
+  // --- fault hooks ---
+  /// Shortens (or lengthens) the screw's real thread length.
+  void SetActualLength(double length_m) { screw_.actual_length_m = length_m; }
+  /// The recess fails: no more torque; the recess no longer centres the bit.
+  void StripHead() { screw_.head_sound = false; }
+  /// The bit rides out of the recess (cam-out): the recess walls no longer
+  /// centre it, though the head still carries it axially.
+  void DisengageRecess() { recess_engaged_ = false; }
+  bool recess_engaged() const { return recess_engaged_; }
+  /// A lateral push of the head on the bit tip (cam-out, bit slip), N, world
+  /// frame, applied while the tip is on the head, until cleared with a zero
+  /// vector.
+  void SetSlipForce(const Eigen::Vector3d& force_n) { slip_force_n_ = force_n; }
+  const Eigen::Vector3d& slip_force() const { return slip_force_n_; }
+  /// Starts a push of the human hand now.
+  void StartPush(const HandPush& push);
+  /// True while the hand is pushing, holding or withdrawing.
+  bool hand_active() const;
+  /// Hand phase: 0 idle, 1 pushing, 2 holding, 3 releasing, 4 done.
+  int hand_phase() const;
+
+ private:
+  World& world_;
+  CellParams params_;
+  ScrewState screw_;
+  bool drill_on_ = false;
+  bool recess_engaged_ = true;
+  Eigen::Vector3d slip_force_n_ = Eigen::Vector3d::Zero();
+  int plate_id_ = -1, head_id_ = -1;
+  int head_channel_ = -1;
+  RecessModel* recess_ = nullptr;
+  HumanHand* hand_ = nullptr;
+};
+
+}  // namespace faultbench

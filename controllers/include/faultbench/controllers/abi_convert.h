@@ -1,0 +1,108 @@
+// Exact (bit-preserving) conversion between faultbench's C++ input types and
+// the C ABI structs of controller_abi.h. Used by the loader and by plugins
+// built with plugin_export.h, so both sides convert the same way.
+#pragma once
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "faultbench/controllers/controller_abi.h"
+#include "faultbench/model/reference.h"
+#include "faultbench/model/robot_model.h"
+#include "faultbench/model/robot_state.h"
+
+namespace faultbench::abi {
+
+template <typename Derived>
+inline void Write(const Eigen::MatrixBase<Derived>& m, double* out) {
+  using Plain = Eigen::Matrix<double, Derived::RowsAtCompileTime, Derived::ColsAtCompileTime>;
+  Eigen::Map<Plain> target(out);
+  target = m;
+}
+
+template <typename Matrix>
+inline void Read(const double* in, Matrix& m) {
+  m = Eigen::Map<const Matrix>(in);
+}
+
+inline void Read(const double* in, Eigen::Isometry3d& T) {
+  T.matrix() = Eigen::Map<const Eigen::Matrix4d>(in);
+}
+
+inline fb_robot_state ToAbi(const RobotState& s) {
+  fb_robot_state out{};
+  out.abi_version = FB_CONTROLLER_ABI_VERSION;
+  out.time_s = s.time_s;
+  Write(s.q, out.q);
+  Write(s.dq, out.dq);
+  Write(s.tau_j, out.tau_j);
+  Write(s.O_T_EE.matrix(), out.O_T_EE);
+  Write(s.O_F_ext, out.O_F_ext);
+  return out;
+}
+
+inline RobotState FromAbi(const fb_robot_state& s) {
+  RobotState out;
+  out.time_s = s.time_s;
+  Read(s.q, out.q);
+  Read(s.dq, out.dq);
+  Read(s.tau_j, out.tau_j);
+  Read(s.O_T_EE, out.O_T_EE);
+  Read(s.O_F_ext, out.O_F_ext);
+  return out;
+}
+
+inline fb_robot_model ToAbi(const RobotModel& m) {
+  fb_robot_model out{};
+  out.abi_version = FB_CONTROLLER_ABI_VERSION;
+  Write(m.O_T_EE.matrix(), out.O_T_EE);
+  Write(m.O_J_EE, out.O_J_EE);
+  Write(m.mass, out.mass);
+  Write(m.coriolis, out.coriolis);
+  Write(m.gravity, out.gravity);
+  return out;
+}
+
+inline RobotModel FromAbi(const fb_robot_model& m) {
+  RobotModel out;
+  Read(m.O_T_EE, out.O_T_EE);
+  Read(m.O_J_EE, out.O_J_EE);
+  Read(m.mass, out.mass);
+  Read(m.coriolis, out.coriolis);
+  Read(m.gravity, out.gravity);
+  return out;
+}
+
+inline fb_reference ToAbi(const Reference& r) {
+  fb_reference out{};
+  out.abi_version = FB_CONTROLLER_ABI_VERSION;
+  Write(r.O_T_d.matrix(), out.O_T_d);
+  Write(r.O_F_d, out.O_F_d);
+  out.force_control = r.force_control ? 1 : 0;
+  out.drill_on = r.drill_on ? 1 : 0;
+  out.phase = static_cast<int32_t>(r.phase);
+  return out;
+}
+
+inline Reference FromAbi(const fb_reference& r) {
+  Reference out;
+  Read(r.O_T_d, out.O_T_d);
+  Read(r.O_F_d, out.O_F_d);
+  out.force_control = r.force_control != 0;
+  out.drill_on = r.drill_on != 0;
+  out.phase = static_cast<TaskPhase>(r.phase);
+  return out;
+}
+
+/// Copies `message` (truncated) with a terminating NUL into error[error_size].
+inline void WriteMessage(const std::string& message, char* error, size_t error_size) {
+  if (error == nullptr || error_size == 0) return;
+  const size_t n = std::min(message.size(), error_size - 1);
+  std::memcpy(error, message.data(), n);
+  error[n] = '\0';
+}
+
+}  // namespace faultbench::abi

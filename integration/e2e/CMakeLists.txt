@@ -1,0 +1,10 @@
+# End-to-end tier: the faultbench program through its command line.
+faultbench_add_test(cli_test TIER e2e SOURCES cli_test.cpp LIBS)
+target_compile_definitions(cli_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>")
+add_dependencies(cli_test faultbench)
+faultbench_add_test(gate_test TIER e2e SOURCES gate_test.cpp LIBS nlohmann_json::nlohmann_json
+  TIMEOUT 900)
+target_compile_definitions(gate_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>"
+  FAULTBENCH_NAN_PLUGIN="$<TARGET_FILE:fb_test_plugin_nan_torque>"
+  FAULTBENCH_WRONG_ABI_PLUGIN="$<TARGET_FILE:fb_test_plugin_wrong_abi>")
+add_dependencies(gate_test faultbench fb_test_plugin_nan_torque fb_test_plugin_wrong_abi)

@@ -1,0 +1,11 @@
+# Physics tier: each test builds a Bullet world.
+faultbench_add_test(kdl_model_test TIER physics SOURCES kdl_model_test.cpp
+  LIBS faultbench::sim PkgConfig::BULLET)
+faultbench_add_test(world_test TIER physics SOURCES world_test.cpp LIBS faultbench::sim)
+faultbench_add_test(run_loop_test TIER physics SOURCES run_loop_test.cpp LIBS faultbench::sim)
+faultbench_add_test(closed_loop_test TIER physics SOURCES closed_loop_test.cpp
+  LIBS faultbench::sim faultbench::controllers)
+faultbench_add_test(fault_injector_test TIER physics SOURCES fault_injector_test.cpp
+  LIBS faultbench::faults)
+faultbench_add_test(suite_acceptance_test TIER physics SOURCES suite_acceptance_test.cpp
+  LIBS faultbench::run faultbench::controllers faultbench::faults TIMEOUT 900)
