@@ -9,7 +9,6 @@ faultbench_add_library(faults
     src/case_file.cpp
     src/fault_params.cpp
     src/human_push.cpp
-    src/json_fields.cpp
     src/lateral_slip.cpp
     src/stripped_head.cpp
     src/timeline.cpp

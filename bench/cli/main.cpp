@@ -17,6 +17,7 @@
 #include "faultbench/common/data_paths.h"
 #include "faultbench/common/error.h"
 #include "faultbench/common/sha256.h"
+#include "faultbench/common/strict_json.h"
 #include "faultbench/controllers/controller_registry.h"
 #include "faultbench/controllers/energy_aware_impedance.h"
 #include "faultbench/controllers/hybrid_force_impedance.h"
@@ -171,13 +172,7 @@ std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSetting
   }
   nlohmann::json extra = nlohmann::json::object();
   if (!sel.params_file.empty()) {
-    std::ifstream in(sel.params_file);
-    if (!in) throw fb::InputError(sel.params_file.string() + ": cannot open parameter file");
-    try {
-      extra = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {
-      throw fb::InputError(sel.params_file.string() + ": not valid JSON: " + e.what());
-    }
+    extra = fb::ReadJsonFile(sel.params_file, "parameter file");
     if (!extra.is_object()) {
       throw fb::InputError(sel.params_file.string() +
                            ": / must be an object {\"<controller>\": {parameters}}");

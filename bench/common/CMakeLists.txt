@@ -1,12 +1,15 @@
 # faultbench::common — errors, number formatting, SHA-256, data paths, the
-# trace table and the plain records shared by the simulation and the gate.
+# strict JSON reader, the trace table and the plain records shared by the
+# simulation and the gate.
 faultbench_add_library(common
   SOURCES
     src/data_paths.cpp
     src/error.cpp
     src/format.cpp
+    src/golden_tolerance_shape.cpp
     src/limit_violation.cpp
     src/sha256.cpp
+    src/strict_json.cpp
     src/trace.cpp
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 

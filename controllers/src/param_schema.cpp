@@ -1,10 +1,10 @@
 #include "faultbench/controllers/param_schema.h"
 
 #include <cmath>
-#include <sstream>
 #include <utility>
 
 #include "faultbench/common/error.h"
+#include "faultbench/common/strict_json.h"
 
 namespace faultbench {
 
@@ -40,14 +40,11 @@ const ParamSpec& ParamSchema::Find(std::string_view key) const {
   return specs_.front();  // unreachable
 }
 
-std::string JsonPointer(std::string_view key) {
-  return (nlohmann::json::json_pointer() / std::string(key)).to_string();
-}
+std::string JsonPointer(std::string_view key) { return "/" + JsonPointerToken(std::string(key)); }
 
 ParamValues ParamSchema::Parse(const nlohmann::json& params, const std::string& source) const {
   if (!params.is_null() && !params.is_object()) {
-    throw InputError(source + ": / = " + params.dump() +
-                     ": must be a JSON object of controller parameters");
+    ThrowBadValue(source + ": /", params, "must be a JSON object of controller parameters");
   }
   std::vector<std::string> keys;
   std::vector<double> values;
@@ -64,21 +61,19 @@ ParamValues ParamSchema::Parse(const nlohmann::json& params, const std::string& 
     for (std::size_t i = 0; i < specs_.size(); ++i) {
       if (specs_[i].key == it.key()) index = i;
     }
-    const std::string where = source + ": " + JsonPointer(it.key()) + " = " + it.value().dump();
+    const std::string where = source + ": " + JsonPointer(it.key());
     if (index == specs_.size()) {
-      std::string known;
-      for (const ParamSpec& s : specs_) known += (known.empty() ? "" : ", ") + s.key;
-      throw InputError(where + ": unknown parameter; known parameters: " + known);
+      std::vector<std::string> known;
+      for (const ParamSpec& s : specs_) known.push_back(s.key);
+      ThrowBadValue(where, it.value(), "unknown parameter; known parameters: " + Join(known));
     }
     const ParamSpec& s = specs_[index];
-    const std::string allowed = "[" + FormatNumber(s.min_value) + ", " +
-                                FormatNumber(s.max_value) + "] (" + s.unit + ")";
-    if (!it.value().is_number()) {
-      throw InputError(where + ": must be a number in " + allowed);
-    }
+    const Interval range = Interval::Closed(s.min_value, s.max_value);
+    const std::string allowed = range.ToString() + " (" + s.unit + ")";
+    if (!it.value().is_number()) ThrowBadValue(where, it.value(), "must be a number in " + allowed);
     const double v = it.value().get<double>();
-    if (!std::isfinite(v) || v < s.min_value || v > s.max_value) {
-      throw InputError(where + ": must be in " + allowed);
+    if (!std::isfinite(v) || !range.Contains(v)) {
+      ThrowBadValue(where, it.value(), "must be in " + allowed);
     }
     values[index] = v;
   }

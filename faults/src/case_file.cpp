@@ -1,15 +1,14 @@
 #include "faultbench/faults/case_file.h"
 
 #include <algorithm>
-#include <fstream>
 #include <map>
-#include <set>
-#include <sstream>
 #include <utility>
 
 #include "faultbench/common/data_paths.h"
 #include "faultbench/common/error.h"
-#include "faultbench/faults/json_fields.h"
+#include "faultbench/common/format.h"
+#include "faultbench/common/golden_tolerance_shape.h"
+#include "faultbench/common/strict_json.h"
 
 namespace faultbench {
 namespace {
@@ -42,7 +41,7 @@ bool KnownControllerName(const std::string& name) {
 }
 
 std::string AllowedControllerNames() {
-  return JoinNames(OverridableControllerNames()) + ", or a plugin label ending in \".so\"";
+  return Join(OverridableControllerNames()) + ", or a plugin label ending in \".so\"";
 }
 
 // expected_failures: controller name -> array of distinct check names.
@@ -78,53 +77,6 @@ std::map<std::string, std::vector<std::string>> ReadExpectedFailures(const json&
   return out;
 }
 
-// golden_tolerances: signal name -> {abs, rel, shift_s}, each a number >= 0.
-// Signal names are checked by the golden module (it knows the signals).
-json ReadGoldenTolerances(const json& value, const std::string& loc) {
-  if (!value.is_object()) {
-    ThrowBadValue(loc, value, "must be an object: signal name -> {abs, rel, shift_s}");
-  }
-  for (const auto& [signal, tolerance] : value.items()) {
-    if (signal.empty()) ThrowBadValue(loc + "/", tolerance, "the signal name must not be empty");
-    const JsonObjectReader r(tolerance, loc + "/" + JsonPointerToken(signal),
-                             {"abs", "rel", "shift_s"},
-                             "tolerances of one signal: abs, rel, shift_s");
-    for (const auto& [key, unit] : {std::pair<std::string, std::string>{"abs", "the signal's unit"},
-                                    {"rel", "fraction of the golden value"},
-                                    {"shift_s", "s"}}) {
-      if (!r.Has(key)) continue;
-      const json& number = r.Get(key);
-      if (!number.is_number()) ThrowBadValue(r.Location(key), number, "must be a number >= 0 (" + unit + ")");
-      if (!(number.get<double>() >= 0.0)) ThrowBadValue(r.Location(key), number, "must be >= 0 (" + unit + ")");
-    }
-  }
-  return value;
-}
-
-// Parses JSON text, rejecting duplicate keys (nlohmann would keep the last).
-json ParseStrictJson(const std::string& text, const std::string& file) {
-  std::vector<std::set<std::string>> keys;
-  const json::parser_callback_t callback = [&](int, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start: keys.emplace_back(); break;
-      case json::parse_event_t::object_end: keys.pop_back(); break;
-      case json::parse_event_t::key:
-        if (!keys.back().insert(parsed.get<std::string>()).second) {
-          throw InputError(file + ": duplicate key \"" + parsed.get<std::string>() +
-                           "\" in an object; each key may appear once");
-        }
-        break;
-      default: break;
-    }
-    return true;
-  };
-  try {
-    return json::parse(text, callback);
-  } catch (const json::parse_error& e) {
-    throw InputError(file + ": not valid JSON: " + e.what());
-  }
-}
-
 Trigger ReadTrigger(const json& value, const std::string& location, double duration_s,
                     const CellParams& cell, const TaskParams& task) {
   const std::string kinds =
@@ -155,7 +107,7 @@ Trigger ReadTrigger(const json& value, const std::string& location, double durat
     const json& phase = r.Get("phase");
     const auto it = phase.is_string() ? std::find(names.begin(), names.end(), phase.get<std::string>())
                                       : names.end();
-    if (it == names.end()) ThrowBadValue(r.Location("phase"), phase, "must be one of " + JoinNames(names));
+    if (it == names.end()) ThrowBadValue(r.Location("phase"), phase, "must be one of " + Join(names));
     trigger.phase = AllPhases()[static_cast<std::size_t>(it - names.begin())];
     if (r.Has("delay_s")) {
       const json& d = r.Get("delay_s");
@@ -198,11 +150,12 @@ const std::vector<std::string>& RegionChannelNames() {
   return names;
 }
 
-Scenario ParseScenario(const std::string& text, const std::filesystem::path& file,
-                       const FaultRegistry& registry, const CellParams& cell,
-                       const TaskParams& task) {
-  const std::string f = file.string();
-  const json doc = ParseStrictJson(text, f);
+namespace {
+
+Scenario ScenarioFromJson(const json& doc, const std::filesystem::path& file,
+                          const FaultRegistry& registry, const CellParams& cell,
+                          const TaskParams& task) {
+  const std::string f = ValidUtf8(file.string());
   if (!doc.is_object()) {
     throw InputError(f + ": the document = " + JsonValueText(doc) +
                      ": must be a JSON object (a fault case)");
@@ -250,10 +203,10 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
                               "a fault: type, trigger, params");
     FaultSpec spec;
     spec.pointer = pointer;
-    spec.type = fr.RequiredString("type", "fault type, one of " + JoinNames(registry.Types()));
+    spec.type = fr.RequiredString("type", "fault type, one of " + Join(registry.Types()));
     if (!registry.Has(spec.type)) {
       ThrowBadValue(fr.Location("type"), fr.Get("type"),
-                    "unknown fault type; known: " + JoinNames(registry.Types()));
+                    "unknown fault type; known: " + Join(registry.Types()));
     }
     fr.Require("trigger", "object with one of time_s, phase (+ delay_s), screw_rise_mm");
     spec.trigger = ReadTrigger(fr.Get("trigger"), fr.Location("trigger"), s.duration_s, cell, task);
@@ -282,19 +235,24 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
         ReadExpectedFailures(root.Get("expected_failures"), root.Location("expected_failures"));
   }
   if (root.Has("golden_tolerances")) {
-    s.golden_tolerances =
-        ReadGoldenTolerances(root.Get("golden_tolerances"), root.Location("golden_tolerances"));
+    CheckGoldenToleranceShape(root.Get("golden_tolerances"), root.Location("golden_tolerances"));
+    s.golden_tolerances = root.Get("golden_tolerances");
   }
   return s;
 }
 
+}  // namespace
+
+Scenario ParseScenario(const std::string& text, const std::filesystem::path& file,
+                       const FaultRegistry& registry, const CellParams& cell,
+                       const TaskParams& task) {
+  return ScenarioFromJson(ParseJsonText(text, ValidUtf8(file.string())), file, registry, cell,
+                          task);
+}
+
 Scenario LoadScenario(const std::filesystem::path& file, const FaultRegistry& registry,
                       const CellParams& cell, const TaskParams& task) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string() + ": cannot open the case file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return ParseScenario(text.str(), file, registry, cell, task);
+  return ScenarioFromJson(ReadJsonFile(file, "the case file"), file, registry, cell, task);
 }
 
 std::filesystem::path DefaultCasesDir() { return DataFile("faults/cases"); }

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "faultbench/common/error.h"
+#include "faultbench/common/format.h"
 
 namespace faultbench {
 

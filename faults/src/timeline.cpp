@@ -2,8 +2,9 @@
 
 #include <cstdio>
 
+#include "faultbench/common/format.h"
+#include "faultbench/common/strict_json.h"
 #include "faultbench/faults/builtin_faults.h"
-#include "faultbench/faults/json_fields.h"
 
 namespace faultbench {
 namespace {

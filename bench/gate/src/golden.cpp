@@ -13,6 +13,8 @@
 
 #include "faultbench/common/error.h"
 #include "faultbench/common/format.h"
+#include "faultbench/common/golden_tolerance_shape.h"
+#include "faultbench/common/strict_json.h"
 
 namespace faultbench {
 namespace {
@@ -122,26 +124,10 @@ std::string Short(double v) {
 
 // ----------------------------------------------------------- tolerances
 
+// The structure (signal -> {abs, rel, shift_s}, each >= 0) is checked by the
+// same routine as the case-file loader's; `where` is "<file>: ".
 void CheckOverrideStructure(const nlohmann::json& overrides, const std::string& where) {
-  const std::string base = where + "/golden_tolerances";
-  if (!overrides.is_object()) {
-    throw InputError(base + " = " + overrides.dump() + ": must be an object of signal names");
-  }
-  for (const auto& [signal, entry] : overrides.items()) {
-    const std::string at = base + "/" + signal;
-    if (!entry.is_object()) {
-      throw InputError(at + " = " + entry.dump() +
-                       ": must be an object with any of abs, rel, shift_s");
-    }
-    for (const auto& [key, value] : entry.items()) {
-      if (key != "abs" && key != "rel" && key != "shift_s") {
-        throw InputError(at + "/" + key + ": unknown key; allowed: abs, rel, shift_s");
-      }
-      if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0) {
-        throw InputError(at + "/" + key + " = " + value.dump() + ": must be a finite number >= 0");
-      }
-    }
-  }
+  CheckGoldenToleranceShape(overrides, where + "/golden_tolerances");
 }
 
 // Band of golden value g: the tolerance plus the rounding of the written value.
@@ -379,9 +365,9 @@ void ValidateToleranceOverrides(const nlohmann::json& overrides,
   const std::set<std::string> known(known_signals.begin(), known_signals.end());
   for (const auto& [signal, entry] : overrides.items()) {
     if (known.count(signal) == 0) {
-      std::string list;
-      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw InputError(where + "/golden_tolerances/" + signal + ": unknown signal; known: " + list);
+      throw InputError(where + "/golden_tolerances/" + JsonPointerToken(signal) +
+                       ": unknown signal; known: " +
+                       Join(std::vector<std::string>(known.begin(), known.end())));
     }
   }
 }

@@ -3,14 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <limits>
 #include <set>
-#include <sstream>
 
 #include "faultbench/common/data_paths.h"
 #include "faultbench/common/error.h"
 #include "faultbench/common/format.h"
+#include "faultbench/common/strict_json.h"
 
 namespace faultbench {
 namespace {
@@ -24,66 +23,10 @@ constexpr double kTimeEpsilon_s = 1e-9;
 
 // ---------------------------------------------------------------- table ---
 
-std::string ValueText(const json& value) {
-  std::string text = value.dump();
-  if (text.size() > 80) text = text.substr(0, 77) + "...";
-  return text;
-}
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const Interval kPositive = Interval::Open(0.0, kInf);
 
-[[noreturn]] void ThrowTable(const std::string& file, const std::string& pointer,
-                             const json& value, const std::string& allowed) {
-  throw InputError(file + ": " + pointer + " = " + ValueText(value) + ": " + allowed);
-}
-
-void CheckKeys(const json& object, const std::string& file, const std::string& pointer,
-               const std::vector<std::string>& allowed, const std::vector<std::string>& required,
-               const std::string& what) {
-  if (!object.is_object()) ThrowTable(file, pointer, object, "must be an object (" + what + ")");
-  std::string allowed_text;
-  for (const std::string& key : allowed) allowed_text += (allowed_text.empty() ? "" : ", ") + key;
-  for (const auto& [key, value] : object.items()) {
-    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-      ThrowTable(file, pointer + "/" + key, value, "unknown key; allowed: " + allowed_text);
-    }
-  }
-  for (const std::string& key : required) {
-    if (!object.contains(key)) {
-      throw InputError(file + ": " + pointer + "/" + key + ": missing; required (" + what + ")");
-    }
-  }
-}
-
-double PositiveNumber(const json& object, const std::string& key, const std::string& file,
-                      const std::string& pointer, const std::string& unit) {
-  const json& v = object.at(key);
-  if (!v.is_number() || !(v.get<double>() > 0.0) || !std::isfinite(v.get<double>())) {
-    ThrowTable(file, pointer + "/" + key, v, "must be a number > 0 (" + unit + ")");
-  }
-  return v.get<double>();
-}
-
-std::optional<double> PositiveOrNull(const json& object, const std::string& key,
-                                     const std::string& file, const std::string& pointer,
-                                     const std::string& unit) {
-  if (object.at(key).is_null()) return std::nullopt;
-  const json& v = object.at(key);
-  if (!v.is_number() || !(v.get<double>() > 0.0) || !std::isfinite(v.get<double>())) {
-    ThrowTable(file, pointer + "/" + key, v, "must be a number > 0 (" + unit + ") or null");
-  }
-  return v.get<double>();
-}
-
-std::string StringValue(const json& object, const std::string& key, const std::string& file,
-                        const std::string& pointer, bool nullable) {
-  const json& v = object.at(key);
-  if (nullable && v.is_null()) return "";
-  if (!v.is_string()) {
-    ThrowTable(file, pointer + "/" + key, v, nullable ? "must be a string or null" : "must be a string");
-  }
-  return v.get<std::string>();
-}
-
-BodyAreaLimits ReadArea(const json& entry, const std::string& file, const std::string& pointer) {
+BodyAreaLimits ReadArea(const json& entry, const std::string& location) {
   static const std::vector<std::string> keys = {
       "area_number",       "region",
       "area",              "body_side",
@@ -91,40 +34,42 @@ BodyAreaLimits ReadArea(const json& entry, const std::string& file, const std::s
       "transient_force_n", "transient_pressure_n_per_cm2",
       "effective_spring_constant_n_per_m", "effective_mass_kg",
       "max_transfer_energy_j", "sources"};
-  CheckKeys(entry, file, pointer, keys, keys, "an ISO/TS 15066 body area");
+  const std::string what = "an ISO/TS 15066 body area";
+  const JsonObjectReader r(entry, location, keys, what);
+  for (const std::string& key : keys) r.Require(key, what);
+  const auto positive = [&](const std::string& key, const std::string& unit) {
+    return r.NumberIn(key, kPositive, "must be a number > 0 (" + unit + ")");
+  };
+  const auto positive_or_null = [&](const std::string& key, const std::string& unit) {
+    return r.NumberInOrNull(key, kPositive, "must be a number > 0 (" + unit + ") or null");
+  };
   BodyAreaLimits a;
-  const json& number = entry.at("area_number");
-  if (!number.is_number_integer() || number.get<long long>() < 1 ||
-      number.get<long long>() > kNumAreas) {
-    ThrowTable(file, pointer + "/area_number", number, "must be an integer in [1, 29]");
-  }
-  a.area_number = number.get<int>();
-  a.region = StringValue(entry, "region", file, pointer, false);
-  a.area = StringValue(entry, "area", file, pointer, false);
-  a.body_side = StringValue(entry, "body_side", file, pointer, true);
-  a.quasi_static_force_n = PositiveNumber(entry, "quasi_static_force_n", file, pointer, "N");
-  a.quasi_static_pressure_n_per_cm2 =
-      PositiveNumber(entry, "quasi_static_pressure_n_per_cm2", file, pointer, "N/cm^2");
-  a.transient_force_n = PositiveOrNull(entry, "transient_force_n", file, pointer, "N");
-  a.transient_pressure_n_per_cm2 =
-      PositiveOrNull(entry, "transient_pressure_n_per_cm2", file, pointer, "N/cm^2");
-  a.spring_constant_n_per_m =
-      PositiveNumber(entry, "effective_spring_constant_n_per_m", file, pointer, "N/m");
-  a.effective_mass_kg = PositiveNumber(entry, "effective_mass_kg", file, pointer, "kg");
-  a.max_transfer_energy_j = PositiveOrNull(entry, "max_transfer_energy_j", file, pointer, "J");
+  a.area_number = static_cast<int>(
+      r.IntegerIn("area_number", 1, kNumAreas, "must be an integer in [1, 29]"));
+  a.region = r.String("region", false, "must be a string");
+  a.area = r.String("area", false, "must be a string");
+  a.body_side = r.String("body_side", true, "must be a string or null");
+  a.quasi_static_force_n = positive("quasi_static_force_n", "N");
+  a.quasi_static_pressure_n_per_cm2 = positive("quasi_static_pressure_n_per_cm2", "N/cm^2");
+  a.transient_force_n = positive_or_null("transient_force_n", "N");
+  a.transient_pressure_n_per_cm2 = positive_or_null("transient_pressure_n_per_cm2", "N/cm^2");
+  a.spring_constant_n_per_m = positive("effective_spring_constant_n_per_m", "N/m");
+  a.effective_mass_kg = positive("effective_mass_kg", "kg");
+  a.max_transfer_energy_j = positive_or_null("max_transfer_energy_j", "J");
   const json& sources = entry.at("sources");
   static const std::vector<std::string> quantities = {"pressure", "force", "spring_constant",
                                                       "effective_mass", "max_transfer_energy"};
-  CheckKeys(sources, file, pointer + "/sources", quantities, quantities,
-            "source ids per quantity");
+  const JsonObjectReader sr(sources, r.Location("sources"), quantities,
+                            "source ids per quantity");
+  for (const std::string& q : quantities) sr.Require(q, "source ids per quantity");
   for (const std::string& q : quantities) {
     const json& ids = sources.at(q);
-    const std::string where = pointer + "/sources/" + q;
-    if (!ids.is_array()) ThrowTable(file, where, ids, "must be an array of source ids");
+    const std::string where = sr.Location(q);
+    if (!ids.is_array()) ThrowBadValue(where, ids, "must be an array of source ids");
     a.sources[q];  // present even when empty
     for (const json& id : ids) {
       if (!id.is_string() || id.get<std::string>().empty()) {
-        ThrowTable(file, where, ids, "must be an array of non-empty source id strings");
+        ThrowBadValue(where, ids, "must be an array of non-empty source id strings");
       }
       a.sources[q].push_back(id.get<std::string>());
     }
@@ -132,11 +77,11 @@ BodyAreaLimits ReadArea(const json& entry, const std::string& file, const std::s
   // A value that needs sources must have some.
   for (const std::string& q : {std::string("pressure"), std::string("force"),
                                std::string("spring_constant"), std::string("effective_mass")}) {
-    if (a.sources[q].empty()) ThrowTable(file, pointer + "/sources/" + q, sources.at(q), "must name at least one source");
+    if (a.sources[q].empty()) ThrowBadValue(sr.Location(q), sources.at(q), "must name at least one source");
   }
   if (a.max_transfer_energy_j && a.sources["max_transfer_energy"].empty()) {
-    ThrowTable(file, pointer + "/sources/max_transfer_energy", sources.at("max_transfer_energy"),
-               "must name at least one source (max_transfer_energy_j is given)");
+    ThrowBadValue(sr.Location("max_transfer_energy"), sources.at("max_transfer_energy"),
+                  "must name at least one source (max_transfer_energy_j is given)");
   }
   return a;
 }
@@ -458,44 +403,35 @@ std::string BodyAreaLimits::Label() const {
 
 std::string BodyAreaLimits::SourceIds(const std::string& quantity) const {
   const auto it = sources.find(quantity);
-  std::string out;
-  if (it == sources.end()) return out;
-  for (const std::string& id : it->second) out += (out.empty() ? "" : ", ") + id;
-  return out;
+  return it == sources.end() ? std::string() : Join(it->second);
 }
 
 IsoTable IsoTable::Load(const std::filesystem::path& file) {
-  const std::string f = file.string();
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(f + ": cannot open the ISO/TS 15066 table");
-  std::ostringstream text;
-  text << in.rdbuf();
-  json doc;
-  try {
-    doc = json::parse(text.str());
-  } catch (const json::parse_error& e) {
-    throw InputError(f + ": not valid JSON: " + e.what());
-  }
+  const std::string what = "the ISO/TS 15066 table";
+  const json doc = ReadJsonFile(file, what);
+  const std::string f = ValidUtf8(file.string());
   if (!doc.is_object()) {
-    throw InputError(f + ": the document = " + ValueText(doc) +
+    throw InputError(f + ": the document = " + JsonValueText(doc) +
                      ": must be a JSON object (the ISO/TS 15066 table)");
   }
-  CheckKeys(doc, f, "",
-            {"title", "edition_note", "compiled_from", "generated_by", "units", "conventions",
-             "sources", "body_areas"},
-            {"edition_note", "body_areas"}, "the ISO/TS 15066 table");
+  const JsonObjectReader root(doc, f + ": ",
+                              {"title", "edition_note", "compiled_from", "generated_by", "units",
+                               "conventions", "sources", "body_areas"},
+                              what);
+  root.Require("edition_note", what);
+  root.Require("body_areas", what);
   IsoTable table;
   table.file_ = file;
-  table.edition_note_ = StringValue(doc, "edition_note", f, "", false);
-  if (table.edition_note_.empty()) ThrowTable(f, "/edition_note", doc.at("edition_note"), "must not be empty");
+  table.edition_note_ = root.String("edition_note", false, "must be a string");
+  if (table.edition_note_.empty()) ThrowBadValue(root.Location("edition_note"), doc.at("edition_note"), "must not be empty");
   const json& areas = doc.at("body_areas");
-  if (!areas.is_array()) ThrowTable(f, "/body_areas", areas, "must be an array of body areas");
+  if (!areas.is_array()) ThrowBadValue(root.Location("body_areas"), areas, "must be an array of body areas");
   std::vector<std::optional<BodyAreaLimits>> by_number(kNumAreas + 1);
   for (size_t i = 0; i < areas.size(); ++i) {
-    const std::string pointer = "/body_areas/" + std::to_string(i);
-    BodyAreaLimits a = ReadArea(areas[i], f, pointer);
+    const std::string location = root.Location("body_areas") + "/" + std::to_string(i);
+    BodyAreaLimits a = ReadArea(areas[i], location);
     if (by_number[static_cast<size_t>(a.area_number)]) {
-      ThrowTable(f, pointer + "/area_number", a.area_number, "duplicate area number; each area appears once");
+      ThrowBadValue(location + "/area_number", a.area_number, "duplicate area number; each area appears once");
     }
     by_number[static_cast<size_t>(a.area_number)] = std::move(a);
   }
@@ -609,8 +545,9 @@ VerdictResult DecideVerdict(bool run_errored, const std::string& error_message,
                                "expected_failures");
     }
   }
-  std::string known;
-  for (const CheckResult& c : checks) known += (known.empty() ? "" : ", ") + c.name;
+  std::vector<std::string> check_names;
+  for (const CheckResult& c : checks) check_names.push_back(c.name);
+  const std::string known = Join(check_names);
   for (const std::string& name : expected) {
     if (names.count(name) == 0) {
       result.reasons.push_back("expected failure \"" + name +

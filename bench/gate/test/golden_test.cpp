@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -494,17 +495,20 @@ TEST(GoldenTolerances, ValidationMessages) {
                  "faults/cases/x.json: /golden_tolerances/f_nope: unknown signal; known: "
                  "f_plate_peak, tcp_z");
   expect_message({{"tcp_z", {{"abs", -1.0}}}},
-                 "faults/cases/x.json: /golden_tolerances/tcp_z/abs = -1.0: must be a finite "
-                 "number >= 0");
+                 "faults/cases/x.json: /golden_tolerances/tcp_z/abs = -1.0: must be >= 0 (the "
+                 "signal's unit)");
   expect_message({{"tcp_z", {{"width", 1.0}}}},
-                 "faults/cases/x.json: /golden_tolerances/tcp_z/width: unknown key; allowed: "
-                 "abs, rel, shift_s");
+                 "faults/cases/x.json: /golden_tolerances/tcp_z/width = 1.0: unknown key; "
+                 "allowed: abs, rel, shift_s");
   expect_message({{"tcp_z", 3}},
-                 "faults/cases/x.json: /golden_tolerances/tcp_z = 3: must be an "
-                 "object with any of abs, rel, shift_s");
+                 "faults/cases/x.json: /golden_tolerances/tcp_z = 3: must be an object "
+                 "(tolerances of one signal: abs, rel, shift_s)");
   expect_message(nlohmann::json::array(),
-                 "faults/cases/x.json: /golden_tolerances = []: must be "
-                 "an object of signal names");
+                 "faults/cases/x.json: /golden_tolerances = []: must be an object: signal "
+                 "name -> {abs, rel, shift_s}");
+  expect_message({{"tcp_z", {{"abs", std::numeric_limits<double>::infinity()}}}},
+                 "faults/cases/x.json: /golden_tolerances/tcp_z/abs = null: must be a finite "
+                 "number >= 0 (the signal's unit)");
   EXPECT_NO_THROW(
       ValidateToleranceOverrides({{"tcp_z", {{"abs", 0.002}, {"shift_s", 0.05}}}}, known, where));
   // MakeGolden and CompareToGolden reject a malformed structure too.

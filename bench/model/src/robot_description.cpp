@@ -10,6 +10,7 @@
 
 #include "faultbench/common/data_paths.h"
 #include "faultbench/common/error.h"
+#include "faultbench/common/strict_json.h"
 
 namespace faultbench {
 namespace {
@@ -149,10 +150,10 @@ void ValidateInertia(const std::filesystem::path& file, const ChainBody& body) {
 const std::pair<int, Eigen::Isometry3d>& RobotDescription::Frame(const std::string& name) const {
   auto it = frames.find(name);
   if (it == frames.end()) {
-    std::string known;
-    for (const auto& [frame, unused] : frames) known += (known.empty() ? "" : ", ") + frame;
+    std::vector<std::string> known;
+    for (const auto& [frame, unused] : frames) known.push_back(frame);
     throw InputError(source.string() + ": frame '" + name + "' not found: known links are " +
-                     known);
+                     Join(known));
   }
   return it->second;
 }

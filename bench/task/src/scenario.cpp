@@ -1,6 +1,7 @@
 #include "faultbench/task/scenario.h"
 
 #include "faultbench/common/error.h"
+#include "faultbench/common/strict_json.h"
 
 namespace faultbench {
 
@@ -25,9 +26,8 @@ std::unique_ptr<FaultInjector> FaultRegistry::Create(const FaultSpec& spec,
                                                      const std::string& where) const {
   auto it = factories_.find(spec.type);
   if (it == factories_.end()) {
-    std::string known;
-    for (const std::string& t : order_) known += (known.empty() ? "" : ", ") + t;
-    throw InputError(where + "/type = \"" + spec.type + "\": unknown fault type; known: " + known);
+    throw InputError(where + "/type = \"" + spec.type + "\": unknown fault type; known: " +
+                     Join(order_));
   }
   return it->second.second(spec.trigger, spec.params, where);
 }

@@ -11,7 +11,8 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
-#include "faultbench/faults/json_fields.h"
+#include "faultbench/common/format.h"
+#include "faultbench/common/strict_json.h"
 #include "faultbench/task/scenario.h"
 #include "faultbench/task/unscrewing_cell.h"
 
