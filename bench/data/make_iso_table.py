@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Writes bench/data/iso_ts_15066.json, faultbench's ISO/TS 15066 table, from
-the shared reference (reference/iso-ts-15066.json beside the checkout).
+a reference compilation of the ISO/TS 15066 tables with source ids (the
+first argument; the edition note of the output names what it was).
 
 Same numbers as the reference; transient limits are the multiplier times the
 quasi-static limit where the reference gives a multiplier (null otherwise);

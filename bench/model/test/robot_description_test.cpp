@@ -32,8 +32,8 @@ std::filesystem::path WriteTemp(const std::string& name, const std::string& text
 }
 
 // Gaz et al. 2019 supplementary Table VIII/IX p-hat (masses and COMs) and
-// Franka's joint limits, transcribed again here from ../shared/reference
-// independently of urdf/generate_panda_drill.py.
+// Franka's joint limits, transcribed again here from the papers and Franka's
+// documentation, independently of urdf/generate_panda_drill.py.
 struct LinkRef {
   double mass;
   double cx, cy, cz;

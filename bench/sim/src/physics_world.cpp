@@ -127,11 +127,11 @@ PhysicsWorld::PhysicsWorld(const RobotDescription& robot, const PhysicsSettings&
   btContactSolverInfo& info = m.world->getSolverInfo();
   info.m_numIterations = settings.solver_iterations;
   info.m_leastSquaresResidualThreshold = settings.solver_residual_threshold;
-  // Determinism (BULLET-NOTES §5): sort overlapping pairs by proxy uid.
+  // Determinism (bench/README.md, Physics conventions): sort overlapping pairs by proxy uid.
   m.world->getDispatchInfo().m_deterministicOverlappingPairs = true;
 
   const int n = robot.num_joints();
-  // Fixed base with its frame on the URDF root link frame (BULLET-NOTES §1);
+  // Fixed base with its frame on the URDF root link frame (bench/README.md, "Robot");
   // base mass and inertia are then irrelevant.
   m.multibody = std::make_unique<btMultiBody>(n, 1.0, btVector3(1, 1, 1), /*fixedBase=*/true,
                                               /*canSleep=*/false);
@@ -149,7 +149,7 @@ PhysicsWorld::PhysicsWorld(const RobotDescription& robot, const PhysicsSettings&
     m.object_names.push_back(body.link);
     m.env_objects.push_back(nullptr);
     m.enabled.push_back(true);
-    // URDF2Bullet's joint parameters (BULLET-NOTES §1) with P the parent's
+    // URDF2Bullet's joint parameters (bench/README.md, "Robot") with P the parent's
     // principal frame, C this body's, J the joint origin in the parent body.
     const Eigen::Isometry3d offA = m.body_T_com[i - 1].inverse() * body.parent_T_joint;
     const Eigen::Isometry3d offB = com_frame.inverse();
@@ -367,7 +367,7 @@ void PhysicsWorld::Step(const Eigen::VectorXd& joint_torque, double dt_s) {
   FB_CHECK(joint_torque.size() == num_joints_, "torque size");
   FB_CHECK(dt_s > 0.0, "dt must be positive");
   for (int i = 0; i < num_joints_; ++i) m.multibody->addJointTorque(i, joint_torque(i));
-  // maxSubSteps = 0: exactly one internal step of dt_s (BULLET-NOTES §5).
+  // maxSubSteps = 0: exactly one internal step of dt_s (bench/README.md, "Step").
   m.world->stepSimulation(dt_s, 0, dt_s);
 
   contacts_.clear();

@@ -42,7 +42,7 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
                        const FaultRegistry& registry, const CellParams& cell,
                        const TaskParams& task);
 
-/// Directory of the shipped cases (the source tree's faults/cases).
+/// Directory of the shipped cases: DataFile("faults/cases").
 std::filesystem::path DefaultCasesDir();
 
 /// The six shipped cases in suite order: nominal, broken_shaft,

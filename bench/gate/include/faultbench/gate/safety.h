@@ -4,7 +4,7 @@
 // them with the golden comparison.
 //
 // Bench conventions (ISO/TS 15066 leaves them to ISO/PAS 5672, which the
-// shared reference could not confirm; a report must state them):
+// sources of bench/data/iso_ts_15066.json do not cover; a report must state them):
 // - Transient force of channel <ch>: f_<ch>_peak, the largest |force| of any
 //   physics step of a tick (the unfiltered peak, 0.5 ms substeps).
 // - Transient pressure: that peak force divided by the channel's contact
@@ -80,7 +80,7 @@ struct BodyAreaLimits {
 };
 
 /// The project's ISO/TS 15066 table (bench/data/iso_ts_15066.json, written
-/// by bench/data/make_iso_table.py from the shared reference).
+/// by bench/data/make_iso_table.py; its edition note says what it was compiled from).
 class IsoTable {
  public:
   /// Reads and validates the file: every key known, all 29 areas exactly
@@ -192,7 +192,7 @@ SafetyReport EvaluateSafety(const SafetyInputs& inputs);
 /// use EvaluateSafety).
 std::vector<CheckResult> RunSafetyChecks(const SafetyInputs& inputs);
 
-/// A run's verdict (ARCHITECTURE.md, "Verdicts").
+/// A run's verdict (bench/README.md, "Safety checks and verdicts").
 enum class Verdict { kPass, kFail, kError };
 
 /// "pass", "fail", "error".

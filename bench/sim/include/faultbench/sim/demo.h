@@ -1,6 +1,6 @@
-// The demo job (until the unscrewing suite exists): hold the drill above the
-// workbench, then press the bit onto it with a Cartesian PD written for the
-// demo, and record the trace.
+// The `faultbench demo` job, a physics check without the unscrewing task:
+// hold the drill above the workbench, then press the bit onto it with a
+// Cartesian PD written for the demo, and record the trace.
 #pragma once
 
 #include "faultbench/sim/run_loop.h"

@@ -1,5 +1,5 @@
-// The default work cell: the workbench the Panda is mounted on, and the
-// start pose of the drill above it.
+// The default work cell: the workbench the Panda is mounted on, the bit-down
+// start pose, and the Franka ready configuration.
 #pragma once
 
 #include "faultbench/common/types.h"
@@ -11,7 +11,7 @@ namespace faultbench {
 /// on the bench, so its top is the base plane z = 0.
 inline constexpr double kWorkbenchTopZ_m = 0.0;
 
-/// Contact of the tool with the workbench (and, later, the screw plate).
+/// Contact of the tool with the workbench (the screw plate has its own).
 /// k lumps the structural compliance between the bit tip and the robot's
 /// joints: Franka's joint elasticity (K ≈ 7000 N·m/rad per joint in
 /// franka_description) seen at a 0.5-0.6 m lever, in series with the drill's
@@ -26,8 +26,8 @@ inline constexpr ContactMaterial kWorkbenchContact{3e4, 100.0, 0.3};
 /// touch it), 1.2 m wide, 5 cm thick.
 StaticBox Workbench();
 
-/// TCP pose at which runs start: the bit pointing straight down
-/// (tool z = -base z, tool x = base x) at (0.5, 0, z) in the base frame.
+/// A TCP pose with the bit pointing straight down (tool z = -base z, tool x =
+/// base x) at (x_m, y_m, z_m) in the base frame (the demo's and runs' start).
 Eigen::Isometry3d BitDownPose(double x_m, double y_m, double z_m);
 
 /// The Franka "ready" joint configuration (0, -π/4, 0, -3π/4, 0, π/2, π/4).

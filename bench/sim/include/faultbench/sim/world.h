@@ -17,7 +17,7 @@
 namespace faultbench {
 
 /// Joint friction applied by the bench (Bullet does not apply URDF damping or
-/// friction, BULLET-NOTES §1): viscous d·q̇ plus Gaz et al.'s sigmoid
+/// friction; bench/README.md, "Joint friction"): viscous d·q̇ plus Gaz et al.'s sigmoid
 /// τ_f = φ1/(1+exp(-φ2(q̇+φ3))) - φ1/(1+exp(-φ2 φ3)), zero at rest.
 struct JointFriction {
   /// Viscous coefficient per joint, N·m·s/rad.
@@ -38,7 +38,7 @@ struct JointFriction {
 
 /// Everything that defines a World. Fixed for a run.
 struct WorldConfig {
-  /// The robot URDF (default: the repository's urdf/panda_drill.urdf).
+  /// The robot URDF (default: DefaultUrdfPath(), DataFile("urdf/panda_drill.urdf")).
   std::filesystem::path urdf_path;
   std::string base_link = "panda_link0";
   /// Frame of the TCP (bit tip). The tool is the last actuated body.
