@@ -11,6 +11,26 @@ install(TARGETS ${FB_LIBRARIES} faultbench_core faultbench_determinism faultbenc
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# Headers. The rule: a library's include/ holds exactly the headers a
+# consumer of the package needs, i.e. those that declare what a consumer
+# calls, implements or catches (the Controller interface, the plugin ABI and
+# its export macro, models, registries, case loader, runner, gate) and those
+# that an installed header includes; all of include/ is installed. A header
+# that only its own library's sources (and tests) include lives in that
+# library's src/ and is never installed. Decisions made per header:
+#   controllers/plugin_loader.h   internal (src/): plugins are reached through
+#                                 the registry's ".so" names
+#   controllers/controller_params.h internal (src/): the controllers' shared
+#                                 parameter tables
+#   controllers/abi_convert.h     public: plugin_export.h, which a plugin's own
+#                                 source expands, includes it
+#   controllers/controller_fault.h public: the controllers' Update() throws
+#                                 ControllerFault, which a caller catches
+#   faults/fault_params.h, faults/lateral_slip.h public: included by the
+#                                 fault headers (bit_slip.h, stripped_head.h, ...)
+#   common/golden_tolerance_shape.h public: shared by two libraries (faults
+#                                 and gate), so it cannot live in one's src/
+# (faults/json_fields.h is gone: its reader is common/strict_json.h.)
 install(DIRECTORY bench/common/include/ bench/model/include/ bench/sim/include/
                   bench/task/include/ bench/gate/include/ bench/run/include/
                   controllers/include/ faults/include/

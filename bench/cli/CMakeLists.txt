@@ -6,16 +6,20 @@ set_target_properties(faultbench PROPERTIES EXPORT_NAME cli
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 target_link_libraries(faultbench PRIVATE faultbench::run faultbench::controllers
                       faultbench::faults CLI11::CLI11 faultbench_warnings)
-# Provenance written into golden files and summaries.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
-                OUTPUT_VARIABLE FAULTBENCH_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT FAULTBENCH_GIT_COMMIT)
-  set(FAULTBENCH_GIT_COMMIT "unknown")
-endif()
+# Provenance written into golden files and summaries. The git commit is taken
+# at build time, not configure time: the target below runs on every build and
+# rewrites git_commit.cpp only when the commit changed.
+set(FB_GIT_COMMIT_CPP ${CMAKE_CURRENT_BINARY_DIR}/git_commit.cpp)
+add_custom_target(faultbench_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${FB_GIT_COMMIT_CPP}
+          -P ${PROJECT_SOURCE_DIR}/cmake/GitCommit.cmake
+  BYPRODUCTS ${FB_GIT_COMMIT_CPP}
+  COMMENT "git commit for the provenance"
+  VERBATIM)
+target_sources(faultbench PRIVATE ${FB_GIT_COMMIT_CPP})
+target_include_directories(faultbench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(faultbench faultbench_git_commit)
 target_compile_definitions(faultbench PRIVATE
   FAULTBENCH_VERSION="${PROJECT_VERSION}"
-  FAULTBENCH_GIT_COMMIT="${FAULTBENCH_GIT_COMMIT}"
   FAULTBENCH_BULLET_VERSION="${BULLET_VERSION}"
   FAULTBENCH_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")

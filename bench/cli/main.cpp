@@ -28,6 +28,7 @@
 #include "faultbench/run/suite.h"
 #include "faultbench/sim/demo.h"
 #include "faultbench/sim/world.h"
+#include "git_commit.h"
 
 namespace fb = faultbench;
 
@@ -261,7 +262,7 @@ fb::SuiteOptions Options(int jobs, const std::filesystem::path& out,
                         {"head", tip_cm2},
                         {"recess", tip_cm2}};
   o.faultbench_version = FAULTBENCH_VERSION;
-  o.git_commit = FAULTBENCH_GIT_COMMIT;
+  o.git_commit = fb::GitCommit();
   o.bullet_version = FAULTBENCH_BULLET_VERSION;
   o.compiler = FAULTBENCH_COMPILER;
   return o;
@@ -289,7 +290,7 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const nlohmann::json header = {
       {"faultbench_version", FAULTBENCH_VERSION},
-      {"git_commit", FAULTBENCH_GIT_COMMIT},
+      {"git_commit", fb::GitCommit()},
       {"bullet_version", FAULTBENCH_BULLET_VERSION},
       {"compiler", FAULTBENCH_COMPILER},
       {"iso_table", options.iso_table.string()},

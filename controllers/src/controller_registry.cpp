@@ -4,7 +4,7 @@
 #include "faultbench/controllers/cartesian_impedance.h"
 #include "faultbench/controllers/energy_aware_impedance.h"
 #include "faultbench/controllers/hybrid_force_impedance.h"
-#include "faultbench/controllers/plugin_loader.h"
+#include "plugin_loader.h"
 
 namespace faultbench {
 

@@ -37,6 +37,8 @@ while(FB_TEST_PLUGINS)
 endwhile()
 
 faultbench_add_test(plugin_loader_test TIER unit SOURCES plugin_loader_test.cpp LIBS ${FB_CTL_TEST_LIBS})
+# The loader is internal to faultbench::controllers (its header is in src/).
+target_include_directories(plugin_loader_test PRIVATE ${PROJECT_SOURCE_DIR}/controllers/src)
 target_compile_definitions(plugin_loader_test PRIVATE
   ${FB_TEST_PLUGIN_DEFINITIONS}
   FB_ENERGY_AWARE_PLUGIN="$<TARGET_FILE:faultbench_energy_aware_plugin>")

@@ -1,4 +1,4 @@
-#include "faultbench/controllers/plugin_loader.h"
+#include "plugin_loader.h"
 
 #include <gtest/gtest.h>
 
