@@ -5,6 +5,12 @@
 # fast-math relaxations. Bullet's float64 .so is plain SSE2 code.
 add_compile_options(-ffp-contract=off)
 
+# No path of the building machine in the built code: __FILE__ (in FB_CHECK's
+# messages) names files relative to the source tree, so an installed build
+# does not carry the source tree's absolute path (ci/relocation-check checks
+# it). Debug information keeps absolute paths, for debuggers.
+add_compile_options(-fmacro-prefix-map=${PROJECT_SOURCE_DIR}/=)
+
 # The same flag for code that uses faultbench from outside this build (a
 # controller plugin, a test program): every faultbench library links this
 # target PUBLIC, and it is exported as faultbench::determinism.
