@@ -14,7 +14,9 @@ set(FAULTBENCH_TEST_TIERS unit physics e2e)
 # Builds <name> from the sources, links GoogleTest's main and the given
 # libraries, and registers each TEST with CTest through gtest_discover_tests,
 # labelled with its tier. FAULTBENCH_SOURCE_DIR is the source tree (tests
-# read the shipped data and fixtures from it).
+# read the shipped data and fixtures from it). Every test sees test_support/
+# on its include path ("scratch_dir.h": the one way a test gets a temporary
+# folder).
 function(faultbench_add_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT;TIER" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_TIER IN_LIST FAULTBENCH_TEST_TIERS)
@@ -23,6 +25,7 @@ function(faultbench_add_test name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main faultbench_warnings)
+  target_include_directories(${name} PRIVATE "${PROJECT_SOURCE_DIR}/test_support")
   target_compile_definitions(${name} PRIVATE
     FAULTBENCH_SOURCE_DIR="${FAULTBENCH_SOURCE_DIR}")
   if(NOT ARG_TIMEOUT)

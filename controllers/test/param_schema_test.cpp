@@ -101,26 +101,124 @@ TEST(ParamSchema, CrossChecks) {
             "that K is positive semidefinite (N/rad)");
 }
 
-TEST(ParamSchema, TableIDefaults) {
-  const EnergyAwareImpedanceParams e = EnergyAwareImpedanceParams::FromJson(json(), "d");
-  EXPECT_EQ(e.stiffness_translational_n_per_m, 900.0);
-  EXPECT_EQ(e.stiffness_rotational_n_m_per_rad, 40.0);
-  EXPECT_EQ(e.stiffness_coupling_n_per_rad, 0.0);
-  EXPECT_EQ(e.joint_damping_n_m_s_per_rad, 5.0);
-  EXPECT_EQ(e.energy_limit_j, 0.7);
-  EXPECT_EQ(e.motion_power_limit_w, 0.5);
-  EXPECT_EQ(e.tank.energy_max_j, 5.0);
-  EXPECT_EQ(e.tank.energy_min_j, 0.5);
-  EXPECT_EQ(e.tank.energy_initial_j, 3.0);
-  EXPECT_EQ(e.tank.power_min_w, -0.175);
-  const HybridForceImpedanceParams h = HybridForceImpedanceParams::FromJson(json(), "d");
-  EXPECT_EQ(h.stiffness_translational_n_per_m, 100.0);
-  EXPECT_EQ(h.stiffness_rotational_n_m_per_rad, 10.0);
-  EXPECT_EQ(h.tank.power_min_w, -0.175);
-  const CartesianImpedanceParams c = CartesianImpedanceParams::FromJson(json(), "d");
-  EXPECT_EQ(c.stiffness_translational_n_per_m, 900.0);
-  EXPECT_EQ(c.stiffness_rotational_n_m_per_rad, 40.0);
-  EXPECT_EQ(c.joint_damping_n_m_s_per_rad, 5.0);
+// Every parameter of each params struct by key, read member by member (the
+// test's own mapping, independent of the controllers' field tables).
+// The keys all three structs have.
+template <class Params>
+json SpringMembers(const Params& p) {
+  return {{"stiffness_translational_n_per_m", p.stiffness_translational_n_per_m},
+          {"stiffness_rotational_n_m_per_rad", p.stiffness_rotational_n_m_per_rad},
+          {"stiffness_coupling_n_per_rad", p.stiffness_coupling_n_per_rad},
+          {"joint_damping_n_m_s_per_rad", p.joint_damping_n_m_s_per_rad},
+          {"torque_rate_limit_n_m_per_s", p.torque_rate_limit_n_m_per_s}};
+}
+
+json Members(const CartesianImpedanceParams& p) { return SpringMembers(p); }
+
+json TankMembers(const EnergyTankParams& t) {
+  return {{"tank_energy_max_j", t.energy_max_j},
+          {"tank_energy_min_j", t.energy_min_j},
+          {"tank_energy_initial_j", t.energy_initial_j},
+          {"tank_power_min_w", t.power_min_w}};
+}
+
+json Members(const EnergyAwareImpedanceParams& p) {
+  json j = SpringMembers(p);
+  j.update({{"energy_limit_j", p.energy_limit_j}, {"motion_power_limit_w", p.motion_power_limit_w}});
+  j.update(TankMembers(p.tank));
+  return j;
+}
+
+json Members(const HybridForceImpedanceParams& p) {
+  json j = SpringMembers(p);
+  j.update({{"force_p_gain", p.force_p_gain},
+            {"force_i_gain_per_s", p.force_i_gain_per_s},
+            {"force_integral_limit_n", p.force_integral_limit_n},
+            {"force_filter_time_constant_s", p.force_filter_time_constant_s}});
+  j.update(TankMembers(p.tank));
+  return j;
+}
+
+// The documented defaults (controllers/README.md): paper Table I for the
+// stiffness, damping, energy and power bounds and the tank; 999 N·m/s rate
+// limit and the hybrid force-loop gains are the bench's own.
+const json kTankDefaults = {{"tank_energy_max_j", 5.0},
+                            {"tank_energy_min_j", 0.5},
+                            {"tank_energy_initial_j", 3.0},
+                            {"tank_power_min_w", -0.175}};
+
+json CartesianDefaults() {
+  return {{"stiffness_translational_n_per_m", 900.0},
+          {"stiffness_rotational_n_m_per_rad", 40.0},
+          {"stiffness_coupling_n_per_rad", 0.0},
+          {"joint_damping_n_m_s_per_rad", 5.0},
+          {"torque_rate_limit_n_m_per_s", 999.0}};
+}
+
+json EnergyAwareDefaults() {
+  json j = CartesianDefaults();
+  j["energy_limit_j"] = 0.7;
+  j["motion_power_limit_w"] = 0.5;
+  j.update(kTankDefaults);
+  return j;
+}
+
+json HybridDefaults() {
+  json j = CartesianDefaults();
+  j["stiffness_translational_n_per_m"] = 100.0;
+  j["stiffness_rotational_n_m_per_rad"] = 10.0;
+  j["force_p_gain"] = 0.2;
+  j["force_i_gain_per_s"] = 5.0;
+  j["force_integral_limit_n"] = 10.0;
+  j["force_filter_time_constant_s"] = 0.005;
+  j.update(kTankDefaults);
+  return j;
+}
+
+// Valid values that differ from every default (and from each other).
+json Other(const json& defaults) {
+  const json all = {{"stiffness_translational_n_per_m", 800.0},
+                    {"stiffness_rotational_n_m_per_rad", 30.0},
+                    {"stiffness_coupling_n_per_rad", 1.0},
+                    {"joint_damping_n_m_s_per_rad", 4.0},
+                    {"torque_rate_limit_n_m_per_s", 500.0},
+                    {"energy_limit_j", 0.6},
+                    {"motion_power_limit_w", 0.4},
+                    {"force_p_gain", 0.3},
+                    {"force_i_gain_per_s", 4.5},
+                    {"force_integral_limit_n", 9.0},
+                    {"force_filter_time_constant_s", 0.004},
+                    {"tank_energy_max_j", 6.0},
+                    {"tank_energy_min_j", 0.4},
+                    {"tank_energy_initial_j", 2.0},
+                    {"tank_power_min_w", -0.2}};
+  json j;
+  for (const auto& [key, value] : defaults.items()) j[key] = all.at(key);
+  return j;
+}
+
+// The default-constructed struct (what Controller(params = {}) uses), the
+// schema's defaults, and FromJson(null) all equal the documented defaults;
+// and every key is read into its own member.
+template <class Params>
+void ExpectDefaultsAndKeys(const json& documented) {
+  EXPECT_EQ(Members(Params{}), documented) << "default-constructed struct";
+  EXPECT_EQ(Params::Schema().Defaults(), documented) << "schema defaults";
+  EXPECT_EQ(Members(Params::FromJson(json(), "d")), documented) << "FromJson(null)";
+  const json other = Other(documented);
+  EXPECT_EQ(Members(Params::FromJson(other, "d")), other) << "FromJson(every key set)";
+}
+
+TEST(ParamSchema, CartesianImpedanceDefaultsAreTheDocumentedOnes) {
+  ExpectDefaultsAndKeys<CartesianImpedanceParams>(CartesianDefaults());
+}
+
+TEST(ParamSchema, EnergyAwareImpedanceDefaultsAreTheDocumentedOnes) {
+  ExpectDefaultsAndKeys<EnergyAwareImpedanceParams>(EnergyAwareDefaults());
+}
+
+TEST(ParamSchema, HybridForceImpedanceDefaultsAreTheDocumentedOnes) {
+  ExpectDefaultsAndKeys<HybridForceImpedanceParams>(HybridDefaults());
 }
 
 }  // namespace

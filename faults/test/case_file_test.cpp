@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "scratch_dir.h"
 #include "test_support.h"
 
 namespace faultbench {
@@ -449,8 +450,8 @@ TEST(CaseFile, MissingFileIsAnInputError) {
 }
 
 TEST(CaseFile, LoadScenarioReadsAFileAndNamesItInMessages) {
-  const std::filesystem::path file =
-      std::filesystem::temp_directory_path() / "faultbench_case_file_test.json";
+  const testing::ScratchDir dir("case_file");
+  const std::filesystem::path file = dir / "case.json";
   json doc = ValidCase();
   {
     std::ofstream out(file);

@@ -4,28 +4,40 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "cli_process.h"
+#include "scratch_dir.h"
 
 namespace {
 
 using Result = faultbench::testing::CliResult;
 
-// One log per test, so that tests running in parallel do not share it.
+// The log in a folder of its own, so that runs in parallel never share it.
 Result RunCli(const std::string& args) {
-  const auto log = std::filesystem::temp_directory_path() /
-                   ("faultbench_cli_" +
-                    std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
-                    ".log");
-  return faultbench::testing::RunFaultbench(args, log);
+  const faultbench::testing::ScratchDir dir("cli_log");
+  return faultbench::testing::RunFaultbench(args, dir / "faultbench.log");
+}
+
+// The version in the top-level CMakeLists.txt, `project(faultbench VERSION x.y.z`.
+std::string ProjectVersion() {
+  std::ifstream in(std::filesystem::path(FAULTBENCH_SOURCE_DIR) / "CMakeLists.txt");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string cmake = text.str();
+  std::smatch m;
+  if (!std::regex_search(cmake, m, std::regex(R"(project\(faultbench VERSION ([0-9]+\.[0-9]+\.[0-9]+))"))) {
+    return "<no project(faultbench VERSION ...) in CMakeLists.txt>";
+  }
+  return m[1].str();
 }
 
 TEST(Cli, DemoWritesTraceAndExitsZero) {
-  const auto out = std::filesystem::temp_directory_path() / "faultbench_cli_demo";
-  std::filesystem::remove_all(out);
+  const faultbench::testing::ScratchDir scratch("cli_demo");
+  const auto out = scratch / "demo";
   const Result r = RunCli("demo --duration 2.5 --out " + out.string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(std::filesystem::exists(out / "trace.csv"));
@@ -57,7 +69,7 @@ TEST(Cli, UnwritableOutputFolderIsBadInputTwo) {
 TEST(Cli, VersionExitsZero) {
   const Result r = RunCli("--version");
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_NE(r.output.find("0."), std::string::npos) << r.output;
+  EXPECT_EQ(r.output, ProjectVersion() + "\n");
 }
 
 }  // namespace

@@ -16,19 +16,13 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_process.h"
+#include "scratch_dir.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
 using Result = faultbench::testing::CliResult;
-
-fs::path Scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("faultbench_gate_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
 
 Result Cli(const std::string& args, const fs::path& log) {
   return faultbench::testing::RunFaultbench(args, log);
@@ -68,7 +62,8 @@ std::string RunNominal(const fs::path& dir, const std::string& extra, int expect
 }
 
 TEST(Gate, FreshGoldenPassesAndAForceScaledBy12Fails) {
-  const fs::path dir = Scratch("scaled");
+  const faultbench::testing::ScratchDir scratch("gate_scaled");
+  const fs::path& dir = scratch.path();
   const fs::path golden = BlessNominal(dir);
   EXPECT_EQ(RunNominal(dir, "", 0), "");
   // Scale the envelope of one force signal (f_tool_z) by 1.2 in the file.
@@ -115,14 +110,16 @@ TEST(Gate, FreshGoldenPassesAndAForceScaledBy12Fails) {
 }
 
 TEST(Gate, DeletedGoldenFails) {
-  const fs::path dir = Scratch("deleted");
+  const faultbench::testing::ScratchDir scratch("gate_deleted");
+  const fs::path& dir = scratch.path();
   fs::remove(BlessNominal(dir));
   const std::string reasons = RunNominal(dir, "", 1);
   EXPECT_NE(reasons.find("no golden file"), std::string::npos) << reasons;
 }
 
 TEST(Gate, ControllerWithDoubledStiffnessFailsAgainstTheStockGolden) {
-  const fs::path dir = Scratch("stiffness");
+  const faultbench::testing::ScratchDir scratch("gate_stiffness");
+  const fs::path& dir = scratch.path();
   BlessNominal(dir);
   std::ofstream(dir / "params.json")
       << R"({"cartesian_impedance": {"stiffness_translational_n_per_m": 1800}})";
@@ -131,7 +128,8 @@ TEST(Gate, ControllerWithDoubledStiffnessFailsAgainstTheStockGolden) {
 }
 
 TEST(Gate, TypoInACaseKeyExitsTwoNamingTheKey) {
-  const fs::path dir = Scratch("typo");
+  const faultbench::testing::ScratchDir scratch("gate_typo");
+  const fs::path& dir = scratch.path();
   std::ifstream in(fs::path(FAULTBENCH_SOURCE_DIR) / "faults/cases/nominal.json");
   std::stringstream text;
   text << in.rdbuf();
@@ -157,7 +155,8 @@ TEST(Gate, BadInputEndsOnlyItsRunsAndTheOthersGoOn) {
   // An unknown controller and a plugin with the wrong ABI version next to a
   // good controller: the bad ones are error records (exit 2), the good run
   // completes and is kept.
-  const fs::path dir = Scratch("bad_input");
+  const faultbench::testing::ScratchDir scratch("gate_bad_input");
+  const fs::path& dir = scratch.path();
   const Result r = Cli(std::string("run --case nominal --controller no_such_controller ") +
                            "--controller " + FAULTBENCH_WRONG_ABI_PLUGIN +
                            " --controller cartesian_impedance --golden " +
@@ -178,7 +177,8 @@ TEST(Gate, BadInputEndsOnlyItsRunsAndTheOthersGoOn) {
 }
 
 TEST(Gate, NanControllerIsAnErrorVerdictAndTheOtherRunsGoOn) {
-  const fs::path dir = Scratch("nan");
+  const faultbench::testing::ScratchDir scratch("gate_nan");
+  const fs::path& dir = scratch.path();
   const Result r = Cli(std::string("run --case nominal --controller ") + FAULTBENCH_NAN_PLUGIN +
                            " --controller cartesian_impedance --golden " +
                            (dir / "golden").string() + " --out " + (dir / "out").string(),
@@ -195,7 +195,8 @@ TEST(Gate, NanControllerIsAnErrorVerdictAndTheOtherRunsGoOn) {
 }
 
 TEST(Gate, TracesAreBitIdenticalWithOneOrTwoJobs) {
-  const fs::path dir = Scratch("jobs");
+  const faultbench::testing::ScratchDir scratch("gate_jobs");
+  const fs::path& dir = scratch.path();
   const std::string sel =
       "--case nominal --case broken_shaft --controller cartesian_impedance --controller "
       "hybrid_force_impedance --golden " + (dir / "none").string();
@@ -211,7 +212,8 @@ TEST(Gate, TracesAreBitIdenticalWithOneOrTwoJobs) {
 }
 
 TEST(Gate, SigintKeepsTheCompletedRunsInSummaryAndJunit) {
-  const fs::path dir = Scratch("sigint");
+  const faultbench::testing::ScratchDir scratch("gate_sigint");
+  const fs::path& dir = scratch.path();
   const fs::path out = dir / "out";
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);

@@ -252,6 +252,9 @@ TEST_F(FaultCellTest, TriggerScrewRiseFiresWhenTheScrewHasRisen) {
     const RobotState state = world_.state();
     const Reference ref = task_.Next(state, world_.model());
     const double rise_m = cell_.screw().rise_m;
+    // The runner's order (CellHooks::BeforeStep in bench/run/src/runner.cpp):
+    // the drill is switched as the reference asks, then the faults tick.
+    cell_.SetDrillOn(ref.drill_on);
     FaultContext ctx{cell_, task_, state, state.time_s, task_.phase_start_s()};
     fault->Tick(ctx);
     if (rise_m < trigger.rise_m) {
@@ -261,7 +264,6 @@ TEST_F(FaultCellTest, TriggerScrewRiseFiresWhenTheScrewHasRisen) {
       ASSERT_TRUE(fault->fired_at_s()) << "not fired at rise " << rise_m;
       ++ticks_after_fire;
     }
-    cell_.SetDrillOn(ref.drill_on);
     world_.Step(TestPd(state, world_.model(), ref));
     cell_.Update(dt_s);
   }

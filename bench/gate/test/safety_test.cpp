@@ -6,11 +6,13 @@
 #include <cstdlib>
 #include <fstream>
 #include <functional>
-#include <iostream>
+#include <iterator>
+#include <optional>
 
 #include <gtest/gtest.h>
 
 #include "faultbench/common/error.h"
+#include "scratch_dir.h"
 
 namespace faultbench {
 namespace {
@@ -102,67 +104,77 @@ Trace Hold(double force_n, size_t from, size_t ticks, size_t rows = 4000) {
 
 // ------------------------------------------------------------ ISO table ---
 
-TEST(IsoTable, MatchesTheSharedReferenceAreaByArea) {
-  const std::filesystem::path shared =
-      std::string(FAULTBENCH_SOURCE_DIR) + "/../shared/reference/iso-ts-15066.json";
-  if (!std::filesystem::exists(shared)) {
-    // CI has ../shared beside the clone; elsewhere compare against a
-    // transcription of three areas of the reference.
-    std::cout << "note: " << shared
-              << " not found; comparing with the hand-transcribed areas 22, 8, 1 only\n";
-    const BodyAreaLimits& palm = Table().Area(22);
-    EXPECT_EQ(palm.quasi_static_force_n, 140);
-    EXPECT_EQ(palm.transient_force_n, 280);
-    const BodyAreaLimits& sternum = Table().Area(8);
-    EXPECT_EQ(sternum.area, "Sternum");
-    EXPECT_EQ(sternum.quasi_static_force_n, 140);
-    EXPECT_EQ(sternum.quasi_static_pressure_n_per_cm2, 120);
-    EXPECT_EQ(sternum.transient_force_n, 280);
-    EXPECT_EQ(sternum.transient_pressure_n_per_cm2, 240);
-    EXPECT_EQ(sternum.spring_constant_n_per_m, 25000);
-    EXPECT_EQ(sternum.effective_mass_kg, 40);
-    const BodyAreaLimits& forehead = Table().Area(1);
-    EXPECT_EQ(forehead.area, "Middle of forehead");
-    EXPECT_EQ(forehead.quasi_static_force_n, 130);
-    EXPECT_EQ(forehead.quasi_static_pressure_n_per_cm2, 130);
-    EXPECT_FALSE(forehead.transient_force_n);
-    EXPECT_FALSE(forehead.transient_pressure_n_per_cm2);
-    EXPECT_EQ(forehead.spring_constant_n_per_m, 150000);
-    EXPECT_EQ(forehead.effective_mass_kg, 4.4);
-    return;
-  }
-  std::ifstream in(shared);
-  const json ref = json::parse(in);
-  ASSERT_EQ(ref["body_regions"].size(), 29u);
-  EXPECT_EQ(Table().edition_note(), ref["edition_note"].get<std::string>());
-  for (const json& r : ref["body_regions"]) {
-    const int n = r["area_number"];
-    SCOPED_TRACE("area " + std::to_string(n));
-    const BodyAreaLimits& a = Table().Area(n);
-    EXPECT_EQ(a.area_number, n);
-    EXPECT_EQ(a.region, r["region"]);
-    EXPECT_EQ(a.area, r["area"]);
-    EXPECT_EQ(a.body_side, r["body_side"].is_null() ? "" : r["body_side"].get<std::string>());
-    EXPECT_EQ(a.quasi_static_force_n, r["quasi_static_force_N"].get<double>());
-    EXPECT_EQ(a.quasi_static_pressure_n_per_cm2, r["quasi_static_pressure_N_per_cm2"].get<double>());
-    const auto times = [](const json& m, const json& v) {
-      return m.is_null() ? std::optional<double>() : m.get<double>() * v.get<double>();
-    };
-    EXPECT_EQ(a.transient_force_n,
-              times(r["transient_force_multiplier"], r["quasi_static_force_N"]));
+// ISO/TS 15066:2016 Annex A, Tables A.2 (quasi-static force and pressure,
+// transient multiplier) and A.3 (effective spring constant and mass), with the
+// transfer-energy limit of back and shoulders, transcribed here by hand as
+// published (multipliers and N/mm, not the derived values of
+// bench/data/iso_ts_15066.json). 0 in `transient_multiplier` and
+// `max_transfer_energy_j` means "no value given".
+struct IsoAreaRef {
+  int area_number;
+  const char* region;
+  const char* area;
+  const char* body_side;
+  double quasi_static_force_n;
+  double quasi_static_pressure_n_per_cm2;
+  double transient_multiplier;
+  double spring_constant_n_per_mm;
+  double effective_mass_kg;
+  double max_transfer_energy_j;
+};
+constexpr IsoAreaRef kIsoAreas[] = {
+    {1, "Skull and forehead", "Middle of forehead", "", 130, 130, 0, 150, 4.4, 0},
+    {2, "Skull and forehead", "Temple", "", 130, 110, 0, 150, 4.4, 0},
+    {3, "Face", "Masticatory muscle", "", 65, 110, 0, 75, 4.4, 0},
+    {4, "Neck", "Neck muscle", "", 150, 140, 2, 50, 1.2, 0},
+    {5, "Neck", "Seventh neck muscle", "", 150, 210, 2, 50, 1.2, 0},
+    {6, "Back and shoulders", "Shoulder joint", "", 210, 160, 2, 35, 40, 2.5},
+    {7, "Back and shoulders", "Fifth lumbar vertebra", "", 210, 210, 2, 35, 40, 2.5},
+    {8, "Chest", "Sternum", "", 140, 120, 2, 25, 40, 0},
+    {9, "Chest", "Pectoral muscle", "", 140, 170, 2, 25, 40, 0},
+    {10, "Abdomen", "Abdominal muscle", "", 110, 140, 2, 10, 40, 0},
+    {11, "Pelvis", "Pelvic bone", "", 180, 210, 2, 25, 40, 0},
+    {12, "Upper arms and elbow joints", "Deltoid muscle", "", 150, 190, 2, 30, 3, 0},
+    {13, "Upper arms and elbow joints", "Humerus", "", 150, 220, 2, 30, 3, 0},
+    {14, "Lower arms and wrist joints", "Radial bone", "", 160, 190, 2, 40, 2, 0},
+    {15, "Lower arms and wrist joints", "Forearm muscle", "", 160, 180, 2, 40, 2, 0},
+    {16, "Lower arms and wrist joints", "Arm nerve", "", 160, 180, 2, 40, 2, 0},
+    {17, "Hands and fingers", "Forefinger pad", "dominant", 140, 300, 2, 75, 0.6, 0},
+    {18, "Hands and fingers", "Forefinger pad", "non-dominant", 140, 270, 2, 75, 0.6, 0},
+    {19, "Hands and fingers", "Forefinger end joint", "dominant", 140, 280, 2, 75, 0.6, 0},
+    {20, "Hands and fingers", "Forefinger end joint", "non-dominant", 140, 220, 2, 75, 0.6, 0},
+    {21, "Hands and fingers", "Thenar eminence", "", 140, 200, 2, 75, 0.6, 0},
+    {22, "Hands and fingers", "Palm", "dominant", 140, 260, 2, 75, 0.6, 0},
+    {23, "Hands and fingers", "Palm", "non-dominant", 140, 260, 2, 75, 0.6, 0},
+    {24, "Hands and fingers", "Back of the hand", "dominant", 140, 200, 2, 75, 0.6, 0},
+    {25, "Hands and fingers", "Back of the hand", "non-dominant", 140, 190, 2, 75, 0.6, 0},
+    {26, "Thighs and knees", "Thigh muscle", "", 220, 250, 2, 50, 75, 0},
+    {27, "Thighs and knees", "Kneecap", "", 220, 220, 2, 50, 75, 0},
+    {28, "Lower legs", "Middle of shin", "", 130, 220, 2, 60, 75, 0},
+    {29, "Lower legs", "Calf muscle", "", 130, 210, 2, 60, 75, 0},
+};
+
+TEST(IsoTable, MatchesTheTranscribedAnnexAreaByArea) {
+  ASSERT_EQ(std::size(kIsoAreas), 29u);
+  ASSERT_EQ(Table().areas().size(), 29u);
+  const auto optional = [](double v) { return v == 0.0 ? std::optional<double>() : v; };
+  for (const IsoAreaRef& r : kIsoAreas) {
+    SCOPED_TRACE("area " + std::to_string(r.area_number));
+    const BodyAreaLimits& a = Table().Area(r.area_number);
+    EXPECT_EQ(a.area_number, r.area_number);
+    EXPECT_EQ(a.region, r.region);
+    EXPECT_EQ(a.area, r.area);
+    EXPECT_EQ(a.body_side, r.body_side);
+    EXPECT_EQ(a.quasi_static_force_n, r.quasi_static_force_n);
+    EXPECT_EQ(a.quasi_static_pressure_n_per_cm2, r.quasi_static_pressure_n_per_cm2);
+    EXPECT_EQ(a.transient_force_n, optional(r.transient_multiplier * r.quasi_static_force_n));
     EXPECT_EQ(a.transient_pressure_n_per_cm2,
-              times(r["transient_pressure_multiplier"], r["quasi_static_pressure_N_per_cm2"]));
-    // The reference's own derived transient values agree with the multiplier.
-    EXPECT_EQ(a.transient_force_n, r["derived_transient_force_N"].is_null()
-                                       ? std::optional<double>()
-                                       : r["derived_transient_force_N"].get<double>());
-    EXPECT_EQ(a.spring_constant_n_per_m, r["effective_spring_constant_N_per_mm"].get<double>() * 1000);
-    EXPECT_EQ(a.effective_mass_kg, r["effective_mass_kg"].get<double>());
-    EXPECT_EQ(a.max_transfer_energy_j, r["max_transfer_energy_J"].is_null()
-                                           ? std::optional<double>()
-                                           : r["max_transfer_energy_J"].get<double>());
-    for (const auto& [quantity, ids] : r["sources"].items()) {
-      EXPECT_EQ(a.sources.at(quantity), ids.get<std::vector<std::string>>()) << quantity;
+              optional(r.transient_multiplier * r.quasi_static_pressure_n_per_cm2));
+    EXPECT_EQ(a.spring_constant_n_per_m, r.spring_constant_n_per_mm * 1000.0);
+    EXPECT_EQ(a.effective_mass_kg, r.effective_mass_kg);
+    EXPECT_EQ(a.max_transfer_energy_j, optional(r.max_transfer_energy_j));
+    for (const char* quantity : {"pressure", "force", "spring_constant", "effective_mass"}) {
+      EXPECT_FALSE(a.SourceIds(quantity).empty()) << quantity;
     }
   }
 }
@@ -222,7 +234,8 @@ TEST(IsoTable, DefaultPathIsInTheSourceTreeOrTheDataDir) {
 
 // The InputError message of loading `text` as a table.
 std::string TableError(const std::string& text) {
-  const std::filesystem::path file = std::filesystem::temp_directory_path() / "fb_iso_table_test.json";
+  const testing::ScratchDir dir("iso_table");
+  const std::filesystem::path file = dir / "iso_ts_15066.json";
   {
     std::ofstream out(file);
     out << text;
@@ -233,7 +246,6 @@ std::string TableError(const std::string& text) {
   } catch (const InputError& e) {
     message = e.what();
   }
-  std::filesystem::remove(file);
   const std::string prefix = file.string() + ": ";
   if (message == "no error") return message;
   return message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : "NOT NAMING THE FILE: " + message;

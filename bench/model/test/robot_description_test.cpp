@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "faultbench/common/error.h"
+#include "scratch_dir.h"
 
 namespace faultbench {
 namespace {
@@ -25,14 +26,16 @@ void ExpectInputError(F&& f, const std::vector<std::string>& fragments) {
   }
 }
 
-std::filesystem::path WriteTemp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("faultbench_" + name);
+// `text` as the file `name` in the test's scratch folder.
+std::filesystem::path WriteTemp(const testing::ScratchDir& dir, const std::string& name,
+                                const std::string& text) {
+  const auto path = dir / name;
   std::ofstream(path) << text;
   return path;
 }
 
 // Gaz et al. 2019 supplementary Table VIII/IX p-hat (masses and COMs) and
-// Franka's joint limits, transcribed again here from ../shared/reference
+// Franka's joint limits, transcribed again here from the published tables,
 // independently of urdf/generate_panda_drill.py.
 struct LinkRef {
   double mass;
@@ -105,7 +108,8 @@ TEST(RobotDescription, MissingFileNamesThePath) {
 }
 
 TEST(RobotDescription, MalformedFileNamesThePathAndParserReason) {
-  const auto path = WriteTemp("malformed.urdf", "<robot name=\"x\"><link name=\"a\"></robot");
+  const testing::ScratchDir dir("robot_description");
+  const auto path = WriteTemp(dir, "malformed.urdf", "<robot name=\"x\"><link name=\"a\"></robot");
   ExpectInputError([&] { LoadRobotDescription(path, "a"); },
                    {path.string(), "malformed URDF"});
 }
@@ -128,13 +132,15 @@ std::string TwoLink(const std::string& inertial) {
 }
 
 TEST(RobotDescription, ZeroMassMovingLinkNamesTheLink) {
-  const auto path = WriteTemp("zero_mass.urdf", TwoLink(""));
+  const testing::ScratchDir dir("robot_description");
+  const auto path = WriteTemp(dir, "zero_mass.urdf", TwoLink(""));
   ExpectInputError([&] { LoadRobotDescription(path, "base"); },
                    {path.string(), "<link name=\"arm\">", "mass 0", "j1", "mass > 0"});
 }
 
 TEST(RobotDescription, UnphysicalInertiaNamesTheLink) {
-  const auto path = WriteTemp(
+  const testing::ScratchDir dir("robot_description");
+  const auto path = WriteTemp(dir,
       "triangle.urdf",
       TwoLink("<inertial><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"0.1\" izz=\"0.1\" ixy=\"0\" "
               "ixz=\"0\" iyz=\"0\"/></inertial>"));
@@ -154,7 +160,8 @@ TEST(RobotDescription, UnknownFrameNamesTheFrameAndListsKnownOnes) {
 }
 
 TEST(RobotDescription, MeshGeometryIsRejectedWithTheElement) {
-  const auto path = WriteTemp(
+  const testing::ScratchDir dir("robot_description");
+  const auto path = WriteTemp(dir,
       "mesh.urdf",
       TwoLink("<inertial><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0\" "
               "ixz=\"0\" iyz=\"0\"/></inertial><collision name=\"shell\"><geometry><mesh "
