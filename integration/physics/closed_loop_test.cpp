@@ -39,10 +39,9 @@ class StepTask final : public ReferenceSource {
 WorldConfig AboveBench(double height_m) {
   WorldConfig config;
   config.urdf_path = DefaultUrdfPath();
-  const RobotDescription robot = LoadRobotDescription(config.urdf_path, config.base_link);
-  KdlModel model(robot, config.tcp_frame);
   config.q_initial =
-      *model.InverseKinematics(BitDownPose(0.5, 0.0, kWorkbenchTopZ_m + height_m), ReadyPose());
+      StartJointPositions(LoadRobotDescription(config.urdf_path, config.base_link),
+                          config.tcp_frame, BitDownPose(0.5, 0.0, kWorkbenchTopZ_m + height_m));
   return config;
 }
 

@@ -11,7 +11,6 @@
 #include "faultbench/faults/builtin_faults.h"
 #include "faultbench/faults/human_push.h"
 #include "faultbench/faults/stripped_head.h"
-#include "faultbench/model/kdl_model.h"
 #include "faultbench/sim/work_cell.h"
 #include "faultbench/sim/world.h"
 #include "faultbench/task/unscrew_task.h"
@@ -26,12 +25,9 @@ WorldConfig CellWorldConfig(const CellParams& p) {
   config.urdf_path = DefaultUrdfPath();
   config.boxes = {Workbench()};
   const double plate_top_z_m = kWorkbenchTopZ_m + p.plate_size_m.z();
-  const Eigen::Isometry3d seated =
-      BitDownPose(p.screw_x_m, p.screw_y_m, plate_top_z_m + p.head_height_m);
-  KdlModel kdl(LoadRobotDescription(DefaultUrdfPath(), "panda_link0"), "tcp");
-  const std::optional<Vector7> q = kdl.InverseKinematics(seated, ReadyPose());
-  EXPECT_TRUE(q.has_value());
-  config.q_initial = q.value_or(ReadyPose());
+  config.q_initial = StartJointPositions(
+      LoadRobotDescription(config.urdf_path, config.base_link), config.tcp_frame,
+      BitDownPose(p.screw_x_m, p.screw_y_m, plate_top_z_m + p.head_height_m));
   return config;
 }
 

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "faultbench/common/error.h"
-#include "faultbench/model/kdl_model.h"
 #include "faultbench/sim/work_cell.h"
 
 namespace faultbench {
@@ -167,18 +166,13 @@ RunRecord RunCase(const Scenario& scenario, const ControllerEntry& entry,
   config.urdf_path = DefaultUrdfPath();
   config.physics_substeps = settings.physics_substeps;
   config.boxes = {Workbench()};
-  {
-    // Start with the bit seated in the head at zero force: IK from ready.
-    const RobotDescription robot = LoadRobotDescription(config.urdf_path, config.base_link);
-    KdlModel model(robot, config.tcp_frame);
-    const Eigen::Isometry3d seated = BitDownPose(
-        settings.cell.screw_x_m, settings.cell.screw_y_m,
-        kWorkbenchTopZ_m + settings.cell.plate_size_m.z() + settings.cell.head_height_m);
-    const auto q = model.InverseKinematics(seated, ReadyPose());
-    FB_CHECK(q.has_value(), "no IK solution for the seated start pose");
-    config.q_initial = *q;
-  }
-  World world(config);
+  // Start with the bit seated in the head at zero force; the URDF is loaded once.
+  RobotDescription robot = LoadRobotDescription(config.urdf_path, config.base_link);
+  config.q_initial = StartJointPositions(
+      robot, config.tcp_frame,
+      BitDownPose(settings.cell.screw_x_m, settings.cell.screw_y_m,
+                  kWorkbenchTopZ_m + settings.cell.plate_size_m.z() + settings.cell.head_height_m));
+  World world(config, std::move(robot));
   UnscrewingCell cell(world, settings.cell);
   TaskParams task_params = settings.task;
   task_params.strategy = entry.strategy;

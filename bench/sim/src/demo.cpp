@@ -1,7 +1,5 @@
 #include "faultbench/sim/demo.h"
 
-#include "faultbench/common/error.h"
-#include "faultbench/model/kdl_model.h"
 #include "faultbench/sim/work_cell.h"
 
 namespace faultbench {
@@ -64,12 +62,10 @@ WorldConfig DemoWorldConfig(const DemoOptions& options) {
   config.urdf_path = DefaultUrdfPath();
   config.physics_substeps = options.physics_substeps;
   config.boxes = {Workbench()};
-  const RobotDescription robot = LoadRobotDescription(config.urdf_path, config.base_link);
-  KdlModel model(robot, config.tcp_frame);
-  const auto q = model.InverseKinematics(
-      BitDownPose(0.5, 0.0, kWorkbenchTopZ_m + options.start_height_m), ReadyPose());
-  FB_CHECK(q.has_value(), "no IK solution for the demo start pose");
-  config.q_initial = *q;
+  config.q_initial =
+      StartJointPositions(LoadRobotDescription(config.urdf_path, config.base_link),
+                          config.tcp_frame,
+                          BitDownPose(0.5, 0.0, kWorkbenchTopZ_m + options.start_height_m));
   return config;
 }
 

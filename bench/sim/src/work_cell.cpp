@@ -2,6 +2,10 @@
 
 #include <numbers>
 
+#include "faultbench/common/error.h"
+#include "faultbench/common/format.h"
+#include "faultbench/model/kdl_model.h"
+
 namespace faultbench {
 
 StaticBox Workbench() {
@@ -26,6 +30,17 @@ Vector7 ReadyPose() {
   Vector7 q;
   q << 0.0, -pi / 4, 0.0, -3 * pi / 4, 0.0, pi / 2, pi / 4;
   return q;
+}
+
+Vector7 StartJointPositions(const RobotDescription& robot, const std::string& tcp_frame,
+                            const Eigen::Isometry3d& O_T_tcp) {
+  KdlModel model(robot, tcp_frame);
+  const std::optional<Vector7> q = model.InverseKinematics(O_T_tcp, ReadyPose());
+  const Eigen::Vector3d p = O_T_tcp.translation();
+  FB_CHECK(q.has_value(), "no IK solution from the ready pose for the start pose of " + tcp_frame +
+                              " at (" + FormatNumber(p.x()) + ", " + FormatNumber(p.y()) + ", " +
+                              FormatNumber(p.z()) + ") m");
+  return *q;
 }
 
 }  // namespace faultbench

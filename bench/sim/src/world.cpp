@@ -1,6 +1,7 @@
 #include "faultbench/sim/world.h"
 
 #include <cmath>
+#include <utility>
 
 #include "faultbench/common/error.h"
 
@@ -27,9 +28,12 @@ Vector7 JointFriction::Torque(const Vector7& dq) const {
 }
 
 World::World(const WorldConfig& config)
-    : config_(config),
-      robot_(LoadRobotDescription(config.urdf_path.empty() ? DefaultUrdfPath() : config.urdf_path,
-                                  config.base_link)) {
+    : World(config,
+            LoadRobotDescription(config.urdf_path.empty() ? DefaultUrdfPath() : config.urdf_path,
+                                 config.base_link)) {}
+
+World::World(const WorldConfig& config, RobotDescription robot)
+    : config_(config), robot_(std::move(robot)) {
   if (!(config.control_dt_s > 0.0) || !std::isfinite(config.control_dt_s)) {
     throw InputError("world: control_dt_s = " + std::to_string(config.control_dt_s) +
                      ": must be a finite number > 0 s");

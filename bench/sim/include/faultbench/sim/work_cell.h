@@ -2,7 +2,10 @@
 // start pose of the drill above it.
 #pragma once
 
+#include <string>
+
 #include "faultbench/common/types.h"
+#include "faultbench/model/robot_description.h"
 #include "faultbench/sim/physics_world.h"
 
 namespace faultbench {
@@ -32,5 +35,13 @@ Eigen::Isometry3d BitDownPose(double x_m, double y_m, double z_m);
 
 /// The Franka "ready" joint configuration (0, -π/4, 0, -3π/4, 0, π/2, π/4).
 Vector7 ReadyPose();
+
+/// Joint positions at which a run starts with the TCP frame `tcp_frame` of
+/// the already-loaded `robot` at `O_T_tcp` (base frame): KdlModel's damped
+/// least-squares IK seeded with ReadyPose(). The one start-pose IK of the
+/// bench (demo, runner, tests). Throws InternalError naming the target if it
+/// does not converge.
+Vector7 StartJointPositions(const RobotDescription& robot, const std::string& tcp_frame,
+                            const Eigen::Isometry3d& O_T_tcp);
 
 }  // namespace faultbench

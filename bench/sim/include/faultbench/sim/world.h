@@ -101,6 +101,10 @@ class World {
   /// Loads the URDF, builds the physics and the KDL model, puts the arm at
   /// rest at q_initial. Throws InputError for bad configuration.
   explicit World(const WorldConfig& config);
+  /// The same with the robot already loaded (from config.urdf_path and
+  /// config.base_link), so that a caller that needed it first, e.g. for
+  /// StartJointPositions, does not load the URDF twice.
+  World(const WorldConfig& config, RobotDescription robot);
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;
