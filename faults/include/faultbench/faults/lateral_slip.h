@@ -5,6 +5,9 @@
 
 #include <Eigen/Core>
 
+#include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "faultbench/faults/fault_params.h"
@@ -16,6 +19,35 @@ namespace faultbench {
 /// (base x-y plane, from +x, [-180, 180]) and max_push_s ((0, 10] s).
 std::vector<FaultParamSpec> LateralSlipSpecs(double direction_deg_default,
                                              double max_push_s_default);
+
+/// The FaultType of a lateral slip `Fault` (constructed from a Trigger and a
+/// `Params`): its own force parameter `force_spec` (key, unit, range and
+/// meaning; the default is taken from `Params{}.*force`) into `force`, then
+/// LateralSlipSpecs into Params::direction_deg and Params::max_push_s. The
+/// one factory shape of bit_slip and stripped_head.
+template <class Fault, class Params>
+FaultType LateralSlipType(std::string type, std::string summary, double Params::*force,
+                          FaultParamSpec force_spec) {
+  const Params defaults;
+  force_spec.default_value = defaults.*force;
+  FaultType t;
+  t.type = std::move(type);
+  t.summary = std::move(summary);
+  t.params = {force_spec};
+  for (FaultParamSpec& spec : LateralSlipSpecs(defaults.direction_deg, defaults.max_push_s)) {
+    t.params.push_back(std::move(spec));
+  }
+  t.factory = [specs = t.params, force](const Trigger& trigger, const nlohmann::json& params,
+                                        const std::string& where) -> std::unique_ptr<FaultInjector> {
+    const FaultParamValues v = ValidateParams(params, specs, where);
+    Params p;
+    p.*force = v.Number(specs.front().key);
+    p.direction_deg = v.Number("direction_deg");
+    p.max_push_s = v.Number("max_push_s");
+    return std::make_unique<Fault>(trigger, p);
+  };
+  return t;
+}
 
 /// Unit vector in the base x-y plane at `direction_deg` from +x towards +y.
 Eigen::Vector3d LateralDirection(double direction_deg);
