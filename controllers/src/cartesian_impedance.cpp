@@ -5,37 +5,23 @@
 
 namespace faultbench {
 
-ParamSchema CartesianImpedanceParams::Schema() {
-  std::vector<ParamSpec> specs = detail::StiffnessSpecs(900.0, 40.0);
-  specs.push_back(detail::DampingSpec(0.0));
-  specs.push_back(detail::TorqueRateSpec());
-  return ParamSchema(std::move(specs));
+namespace {
+std::vector<detail::ParamField<CartesianImpedanceParams>> Fields() {
+  return detail::SpringFields<CartesianImpedanceParams>(0.0);
 }
+}  // namespace
+
+ParamSchema CartesianImpedanceParams::Schema() { return detail::SchemaOf(Fields()); }
 
 CartesianImpedanceParams CartesianImpedanceParams::FromJson(const nlohmann::json& params,
                                                             const std::string& source) {
   const ParamValues v = Schema().Parse(params, source);
   detail::CheckStiffness(v, source);
-  CartesianImpedanceParams p;
-  p.stiffness_translational_n_per_m = v.Get("stiffness_translational_n_per_m");
-  p.stiffness_rotational_n_m_per_rad = v.Get("stiffness_rotational_n_m_per_rad");
-  p.stiffness_coupling_n_per_rad = v.Get("stiffness_coupling_n_per_rad");
-  p.joint_damping_n_m_s_per_rad = v.Get("joint_damping_n_m_s_per_rad");
-  p.torque_rate_limit_n_m_per_s = v.Get("torque_rate_limit_n_m_per_s");
-  return p;
+  return detail::FromValues(Fields(), v);
 }
-
-namespace {
-SpatialSpring MakeSpring(const CartesianImpedanceParams& p) {
-  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-  return SpatialSpring(p.stiffness_translational_n_per_m * I,
-                       p.stiffness_rotational_n_m_per_rad * I,
-                       p.stiffness_coupling_n_per_rad * I);
-}
-}  // namespace
 
 CartesianImpedance::CartesianImpedance(const CartesianImpedanceParams& params)
-    : params_(params), spring_(MakeSpring(params)),
+    : params_(params), spring_(detail::IsotropicSpring(params)),
       rate_limit_(params.torque_rate_limit_n_m_per_s) {}
 
 std::vector<std::string> CartesianImpedance::TelemetryNames() const {

@@ -8,33 +8,28 @@
 
 namespace faultbench {
 
-ParamSchema EnergyAwareImpedanceParams::Schema() {
-  std::vector<ParamSpec> specs = detail::StiffnessSpecs(900.0, 40.0);
+namespace {
+std::vector<detail::ParamField<EnergyAwareImpedanceParams>> Fields() {
+  using P = EnergyAwareImpedanceParams;
   // B_init must be > 0: eq. (17) divides by q̇ᵀ B_init q̇.
-  specs.push_back(detail::DampingSpec(0.01));
-  specs.push_back(detail::TorqueRateSpec());
-  specs.push_back({"energy_limit_j", 0.7, 0.001, 100.0, "J",
-                   "energy bound Ē_total (eq. 4, 14)"});
-  specs.push_back({"motion_power_limit_w", 0.5, 0.0, 1000.0, "W",
-                   "power bound P̄_motion (eq. 6, 17)"});
-  for (ParamSpec& s : detail::TankSpecs()) specs.push_back(std::move(s));
-  return ParamSchema(std::move(specs));
+  std::vector<detail::ParamField<P>> fields = detail::SpringFields<P>(0.01);
+  fields.push_back({"energy_limit_j", 0.001, 100.0, "J", "energy bound Ē_total (eq. 4, 14)",
+                    [](P& p) -> double& { return p.energy_limit_j; }});
+  fields.push_back({"motion_power_limit_w", 0.0, 1000.0, "W", "power bound P̄_motion (eq. 6, 17)",
+                    [](P& p) -> double& { return p.motion_power_limit_w; }});
+  for (detail::ParamField<P>& f : detail::TankFields<P>()) fields.push_back(f);
+  return fields;
 }
+}  // namespace
+
+ParamSchema EnergyAwareImpedanceParams::Schema() { return detail::SchemaOf(Fields()); }
 
 EnergyAwareImpedanceParams EnergyAwareImpedanceParams::FromJson(const nlohmann::json& params,
                                                                 const std::string& source) {
   const ParamValues v = Schema().Parse(params, source);
   detail::CheckStiffness(v, source);
-  EnergyAwareImpedanceParams p;
-  p.stiffness_translational_n_per_m = v.Get("stiffness_translational_n_per_m");
-  p.stiffness_rotational_n_m_per_rad = v.Get("stiffness_rotational_n_m_per_rad");
-  p.stiffness_coupling_n_per_rad = v.Get("stiffness_coupling_n_per_rad");
-  p.joint_damping_n_m_s_per_rad = v.Get("joint_damping_n_m_s_per_rad");
-  p.torque_rate_limit_n_m_per_s = v.Get("torque_rate_limit_n_m_per_s");
-  p.energy_limit_j = v.Get("energy_limit_j");
-  p.motion_power_limit_w = v.Get("motion_power_limit_w");
-  p.tank = detail::TankFromValues(v, source);
-  return p;
+  detail::CheckTank(v, source);
+  return detail::FromValues(Fields(), v);
 }
 
 double EnergyScaling(double kinetic_j, double potential_unscaled_j, double energy_limit_j,
@@ -57,19 +52,8 @@ double DampingScaling(double spring_power_w, double damping_power_w, double limi
   return (spring_power_w - limit_w) / damping_power_w;
 }
 
-namespace {
-
-SpatialSpring MakeSpring(const EnergyAwareImpedanceParams& p) {
-  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-  return SpatialSpring(p.stiffness_translational_n_per_m * I,
-                       p.stiffness_rotational_n_m_per_rad * I,
-                       p.stiffness_coupling_n_per_rad * I);
-}
-
-}  // namespace
-
 EnergyAwareImpedance::EnergyAwareImpedance(const EnergyAwareImpedanceParams& params)
-    : params_(params), spring_(MakeSpring(params)),
+    : params_(params), spring_(detail::IsotropicSpring(params)),
       rate_limit_(params.torque_rate_limit_n_m_per_s), tank_(params.tank) {}
 
 std::vector<std::string> EnergyAwareImpedance::TelemetryNames() const {

@@ -8,53 +8,41 @@
 
 namespace faultbench {
 
-ParamSchema HybridForceImpedanceParams::Schema() {
-  std::vector<ParamSpec> specs = detail::StiffnessSpecs(100.0, 10.0);
-  specs.push_back(detail::DampingSpec(0.0));
-  specs.push_back(detail::TorqueRateSpec());
-  specs.push_back({"force_p_gain", 0.2, 0.0, 10.0, "1", "force-loop proportional gain k_p"});
-  specs.push_back({"force_i_gain_per_s", 5.0, 0.0, 1000.0, "1/s", "force-loop integral gain k_i"});
-  specs.push_back({"force_integral_limit_n", 10.0, 0.0, 1000.0, "N",
-                   "anti-windup bound of the integral term"});
-  specs.push_back({"force_filter_time_constant_s", 0.005, 0.0, 1.0, "s",
-                   "first-order low-pass on the measured force (0 = off)"});
-  for (ParamSpec& s : detail::TankSpecs()) specs.push_back(std::move(s));
-  return ParamSchema(std::move(specs));
+namespace {
+std::vector<detail::ParamField<HybridForceImpedanceParams>> Fields() {
+  using P = HybridForceImpedanceParams;
+  std::vector<detail::ParamField<P>> fields = detail::SpringFields<P>(0.0);
+  fields.push_back({"force_p_gain", 0.0, 10.0, "1", "force-loop proportional gain k_p",
+                    [](P& p) -> double& { return p.force_p_gain; }});
+  fields.push_back({"force_i_gain_per_s", 0.0, 1000.0, "1/s", "force-loop integral gain k_i",
+                    [](P& p) -> double& { return p.force_i_gain_per_s; }});
+  fields.push_back({"force_integral_limit_n", 0.0, 1000.0, "N",
+                    "anti-windup bound of the integral term",
+                    [](P& p) -> double& { return p.force_integral_limit_n; }});
+  fields.push_back({"force_filter_time_constant_s", 0.0, 1.0, "s",
+                    "first-order low-pass on the measured force (0 = off)",
+                    [](P& p) -> double& { return p.force_filter_time_constant_s; }});
+  for (detail::ParamField<P>& f : detail::TankFields<P>()) fields.push_back(f);
+  return fields;
 }
+}  // namespace
+
+ParamSchema HybridForceImpedanceParams::Schema() { return detail::SchemaOf(Fields()); }
 
 HybridForceImpedanceParams HybridForceImpedanceParams::FromJson(const nlohmann::json& params,
                                                                 const std::string& source) {
   const ParamValues v = Schema().Parse(params, source);
   detail::CheckStiffness(v, source);
-  HybridForceImpedanceParams p;
-  p.stiffness_translational_n_per_m = v.Get("stiffness_translational_n_per_m");
-  p.stiffness_rotational_n_m_per_rad = v.Get("stiffness_rotational_n_m_per_rad");
-  p.stiffness_coupling_n_per_rad = v.Get("stiffness_coupling_n_per_rad");
-  p.joint_damping_n_m_s_per_rad = v.Get("joint_damping_n_m_s_per_rad");
-  p.torque_rate_limit_n_m_per_s = v.Get("torque_rate_limit_n_m_per_s");
-  p.force_p_gain = v.Get("force_p_gain");
-  p.force_i_gain_per_s = v.Get("force_i_gain_per_s");
-  p.force_integral_limit_n = v.Get("force_integral_limit_n");
-  p.force_filter_time_constant_s = v.Get("force_filter_time_constant_s");
-  p.tank = detail::TankFromValues(v, source);
-  return p;
+  detail::CheckTank(v, source);
+  return detail::FromValues(Fields(), v);
 }
 
 double AppliedToolZForce(const Eigen::Isometry3d& O_T_EE, const Vector6& O_F_ext) {
   return -O_T_EE.linear().col(2).dot(O_F_ext.head<3>());
 }
 
-namespace {
-SpatialSpring MakeSpring(const HybridForceImpedanceParams& p) {
-  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
-  return SpatialSpring(p.stiffness_translational_n_per_m * I,
-                       p.stiffness_rotational_n_m_per_rad * I,
-                       p.stiffness_coupling_n_per_rad * I);
-}
-}  // namespace
-
 HybridForceImpedance::HybridForceImpedance(const HybridForceImpedanceParams& params)
-    : params_(params), spring_(MakeSpring(params)),
+    : params_(params), spring_(detail::IsotropicSpring(params)),
       rate_limit_(params.torque_rate_limit_n_m_per_s), tank_(params.tank) {}
 
 std::vector<std::string> HybridForceImpedance::TelemetryNames() const {
