@@ -7,6 +7,7 @@ add_subdirectory(model)
 add_subdirectory(sim)
 add_subdirectory(task)
 add_subdirectory(gate)
+add_subdirectory(report)
 add_subdirectory(run)
 
 # faultbench::core: every bench layer, for programs that use the whole bench.

@@ -12,7 +12,8 @@
 #   sim         -> model common             (Bullet world, run loop)
 #   task        -> sim model common         (cell, task, faults interface, scenario)
 #   gate        -> common                   (checks, verdicts, goldens; no simulation)
-#   run         -> task sim model common gate
+#   report      -> gate common              (compliance report of a finished output folder)
+#   run         -> task sim model common gate report
 #   controllers -> model common
 #   faults      -> task sim model common
 # bench/cli and integration/ sit on top and may include everything.
@@ -26,10 +27,11 @@ set(allowed_model common)
 set(allowed_sim model common)
 set(allowed_task sim model common)
 set(allowed_gate common)
-set(allowed_run task sim model common gate)
+set(allowed_report gate common)
+set(allowed_run task sim model common gate report)
 set(allowed_controllers model common)
 set(allowed_faults task sim model common)
-set(all_layers common model sim task gate run controllers faults)
+set(all_layers common model sim task gate report run controllers faults)
 
 set(folders
   common bench/common
@@ -37,6 +39,7 @@ set(folders
   sim bench/sim
   task bench/task
   gate bench/gate
+  report bench/report
   run bench/run
   controllers controllers
   faults faults)

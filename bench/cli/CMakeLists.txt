@@ -4,7 +4,7 @@ add_executable(faultbench main.cpp)
 # Kept at build/<preset>/bench/faultbench, where the README and ci/ scripts call it.
 set_target_properties(faultbench PROPERTIES EXPORT_NAME cli
                       RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
-target_link_libraries(faultbench PRIVATE faultbench::run faultbench::controllers
+target_link_libraries(faultbench PRIVATE faultbench::run faultbench::report faultbench::controllers
                       faultbench::faults CLI11::CLI11 faultbench_warnings)
 # Provenance written into golden files and summaries.
 execute_process(COMMAND git rev-parse --short=12 HEAD

@@ -24,6 +24,8 @@
 #include "faultbench/faults/case_file.h"
 #include "faultbench/faults/timeline.h"
 #include "faultbench/gate/junit.h"
+#include "faultbench/report/manifest.h"
+#include "faultbench/report/report.h"
 #include "faultbench/run/suite.h"
 #include "faultbench/sim/demo.h"
 #include "faultbench/sim/world.h"
@@ -272,6 +274,33 @@ fb::SuiteOptions Options(int jobs, const std::filesystem::path& out,
   return o;
 }
 
+// Renders OUT/report.html and OUT/summary.md from a finished output folder
+// (never re-runs); with `pdf`, also OUT/report.pdf. Returns the exit code.
+int WriteReportCommand(const std::filesystem::path& out, const std::filesystem::path& baseline,
+                       bool pdf, bool verbose) {
+  fb::ReportOptions ro;
+  ro.out = out;
+  ro.baseline = baseline;
+  ro.contact_area_cm2 = Options(1, out, {}, false).contact_area_cm2;
+  ro.date_epoch_s = fb::ReportDateEpoch();
+  const auto start = std::chrono::steady_clock::now();
+  const fb::ReportResult r = fb::WriteReport(ro);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("report: %s (%zu bytes), %s (%zu bytes), id %s%s\n", r.html.c_str(), r.html_bytes,
+              r.markdown.c_str(), r.markdown_bytes, r.report_id.c_str(),
+              verbose ? (", " + std::to_string(wall_s) + " s").c_str() : "");
+  if (pdf) std::printf("report: %s\n", fb::WritePdf(out).c_str());
+  return kExitPass;
+}
+
+int VerifyCommand(const std::filesystem::path& out) {
+  const fb::VerifyResult v = fb::VerifyOutput(out);
+  for (const std::string& p : v.problems) std::printf("verify: MISMATCH %s\n", p.c_str());
+  std::printf("verify: %zu files checked, %zu problem(s)\n", v.files_checked, v.problems.size());
+  return v.problems.empty() ? kExitPass : kExitFail;
+}
+
 int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int jobs,
                     const std::filesystem::path& golden, bool bless) {
   const fb::RunSettings settings;
@@ -312,6 +341,7 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
     std::ofstream junit(out / "junit.xml");
     junit << fb::JunitXml(records, wall_s);
   }
+  if (!bless) WriteReportCommand(out, {}, false, false);
 
   int failed = 0, errors = 0;
   double simulated = 0.0;
@@ -410,6 +440,20 @@ int main(int argc, char** argv) {
 
   CLI::App* list_cmd = app.add_subcommand("list", "List shipped cases, controllers, fault types");
 
+  std::filesystem::path report_out, report_baseline;
+  bool report_pdf = false;
+  CLI::App* report_cmd = app.add_subcommand(
+      "report", "Render OUT/report.html and OUT/summary.md from a finished output folder "
+                "(never re-runs); date from SOURCE_DATE_EPOCH when set");
+  report_cmd->add_option("OUT", report_out, "finished output folder")->required();
+  report_cmd->add_option("--baseline", report_baseline, "another output folder to compare with");
+  report_cmd->add_flag("--pdf", report_pdf, "also print OUT/report.pdf with headless Chromium");
+  std::filesystem::path verify_out;
+  CLI::App* verify_cmd = app.add_subcommand(
+      "verify", "Recompute the SHA-256 manifest of an output folder; exit 1 naming each file "
+                "that changed");
+  verify_cmd->add_option("OUT", verify_out, "output folder with manifest.sha256")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -421,6 +465,8 @@ int main(int argc, char** argv) {
     if (*run_cmd) return RunSuiteCommand(sel, run_out, jobs, golden_dir, false);
     if (*bless_cmd) return RunSuiteCommand(sel, run_out, jobs, golden_dir, true);
     if (*list_cmd) return ListCommand();
+    if (*report_cmd) return WriteReportCommand(report_out, report_baseline, report_pdf, true);
+    if (*verify_cmd) return VerifyCommand(verify_out);
     if (*check_cmd) {
       const fb::Scenario s =
           fb::LoadScenario(check_file, fb::BuiltinFaults(), fb::CellParams{}, fb::TaskParams{});

@@ -1,7 +1,9 @@
 # faultbench::run — one run of a case with a controller (runner) and the
-# suite of runs, each in its own child process, judged by the gate.
+# suite of runs, each in its own child process, judged by the gate; each run
+# also writes its plot file (faultbench::report) beside its trace.
 faultbench_add_library(run
   SOURCES
     src/runner.cpp
     src/suite.cpp
-  PUBLIC faultbench::task faultbench::gate)
+  PUBLIC faultbench::task faultbench::gate
+  PRIVATE faultbench::report)

@@ -10,6 +10,7 @@
 #include <map>
 
 #include "faultbench/common/error.h"
+#include "faultbench/report/plot_file.h"
 
 namespace faultbench {
 namespace {
@@ -58,6 +59,7 @@ nlohmann::json ErrorRecord(const SuiteItem& item, const std::string& message) {
     RunRecord record = RunCase(item.scenario, item.controller, make_controller, faults, settings);
     record.controller = item.controller_label;
     const std::string sha = record.outcome.trace.WriteCsv(folder / "trace.csv");
+    WritePlotFile(record.outcome.trace, folder / "plot.csv");
     WriteJsonFile(folder / "summary.json", EvaluateRun(item, record, sha, options, settings));
   } catch (const std::exception& e) {
     // Bad input was checked before the suite started; anything here is a

@@ -1,0 +1,73 @@
+// The report's one reader of summary.json: it takes only what the report
+// needs into plain records and fails with a clear message (file, JSON
+// pointer, what was expected) when a field is missing or has the wrong type.
+// The only place to change when the summary becomes typed structs.
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace faultbench::report {
+
+struct CheckView {
+  std::string name, unit, limit_source, detail;
+  bool passed = true, lower_bound = false;
+  double value = 0.0, limit = 0.0;
+  std::optional<double> first_violation_s;
+};
+
+struct GoldenView {
+  /// False when the run has no golden record (error runs, blessing).
+  bool present = false;
+  bool pass = false;
+  bool blessed = false;
+  std::string file, provenance, unapproved;
+  std::vector<std::string> failures;
+};
+
+struct RunView {
+  std::string case_name, controller, status, message, verdict;
+  std::vector<std::string> reasons;
+  double wall_s = 0.0;
+  /// False for an error record (bad input, crash, interrupt): only case,
+  /// controller, status, message, verdict and reasons are known.
+  bool full = false;
+  bool input_error = false;
+  double duration_s = 0.0;
+  std::string trace_file;
+  std::string trace_sha256;
+  std::vector<CheckView> checks;
+  std::vector<std::string> notes, expected_failures;
+  /// Metric name -> value (null where not applicable).
+  nlohmann::json metrics;
+  /// Event name -> time, in the summary's order.
+  std::vector<std::pair<std::string, std::optional<double>>> events;
+  std::vector<std::optional<double>> fault_times_s;
+  std::optional<std::string> violation;
+  GoldenView golden;
+  /// Where this record came from, as "<file>#/runs/<i>".
+  std::string where;
+};
+
+struct SuiteView {
+  std::filesystem::path file;
+  std::string faultbench_version, git_commit, bullet_version, compiler;
+  std::string iso_table, iso_edition_note, golden_dir;
+  bool blessed = false, interrupted = false;
+  int jobs = 0, physics_substeps = 0;
+  double wall_s = 0.0, control_dt_s = 0.0;
+  std::vector<RunView> runs;
+};
+
+/// Reads OUT/summary.json and checks each completed run's record against its
+/// OUT/<case>/<controller>/summary.json. Throws InputError "<file>: <pointer>:
+/// <what>" for a missing or mistyped field, and "<per-run file>: differs from
+/// <suite file> <pointer>" when the two records disagree.
+SuiteView ReadSuite(const std::filesystem::path& out);
+
+}  // namespace faultbench::report

@@ -1,0 +1,321 @@
+// Unit tests of the report layer on synthetic output folders (no physics).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "faultbench/common/error.h"
+#include "faultbench/common/sha256.h"
+#include "faultbench/gate/golden.h"
+#include "faultbench/report/manifest.h"
+#include "faultbench/report/plot_file.h"
+#include "faultbench/report/report.h"
+#include "faultbench/report/svg.h"
+
+namespace faultbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadAll(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+void WriteAll(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+}
+
+// A 2 s run at 1 kHz: a palm contact from 0.5 s with a one-tick spike of
+// `spike_n` at t = 1.234 s.
+Trace SyntheticTrace(double spike_n) {
+  Trace t({"t_s", "phase", "f_human_x", "f_human_y", "f_human_z", "f_human_peak", "f_ext_x",
+           "f_ext_y", "f_ext_z", "e_kin_j", "ctl_u_spring_j", "p_ctrl_w", "tcp_z", "screw_rise_m"});
+  for (int k = 0; k < 2000; ++k) {
+    auto row = t.AppendRow();
+    const double time = k * 1e-3;
+    const double f = time > 0.5 ? 20.0 + 5.0 * std::sin(time) : 0.0;
+    row[0] = time;
+    row[1] = time < 1.0 ? 0 : 4;
+    row[2] = f;
+    row[5] = k == 1234 ? spike_n : f;
+    row[8] = 0.8 * f;
+    row[9] = 0.01 * time;
+    row[10] = 0.02;
+    row[11] = 0.1 * std::cos(time);
+    row[12] = 0.3 - 0.01 * time;
+    row[13] = 0.001 * time;
+  }
+  return t;
+}
+
+nlohmann::json Check(const std::string& name, bool passed, double value, double limit,
+                     const std::string& unit, nlohmann::json first) {
+  return {{"name", name},   {"passed", passed}, {"value", value}, {"limit", limit},
+          {"unit", unit},   {"limit_source", "ISO/TS 15066 Table A.2, area 22 (Hands and fingers: Palm, dominant)"},
+          {"first_violation_s", first}, {"detail", "max at t = 1.234 s"}, {"lower_bound", false}};
+}
+
+// Writes a finished output folder with one run human_push/ctrl that fails
+// its transient force check and its golden (the golden was made from a
+// trace without the spike).
+struct Folder {
+  fs::path root, out, golden_file;
+  Folder() {
+    root = fs::temp_directory_path() / ("fb_report_test_" + std::to_string(::getpid()));
+    fs::remove_all(root);
+    out = root / "out";
+    fs::create_directories(out / "human_push" / "ctrl");
+    setenv("FAULTBENCH_DATA_DIR", FAULTBENCH_SOURCE_DIR, 1);
+    const Trace trace = SyntheticTrace(300.0);
+    const std::string sha = trace.WriteCsv(out / "human_push" / "ctrl" / "trace.csv");
+    WritePlotFile(trace, out / "human_push" / "ctrl" / "plot.csv");
+    GoldenMetadata meta;
+    meta.case_name = "human_push";
+    meta.controller = "ctrl";
+    meta.case_sha256 = Sha256Hex(ReadAll(fs::path(FAULTBENCH_SOURCE_DIR) / "faults/cases/human_push.json"));
+    meta.controller_params_sha256 = Sha256Hex("{}");
+    golden_file = root / "golden" / "human_push" / "ctrl.golden";
+    WriteGolden(golden_file, MakeGolden(SyntheticTrace(25.0), nlohmann::json::object(), meta,
+                                        nlohmann::json::object()));
+    nlohmann::json run = {
+        {"case", "human_push"}, {"controller", "ctrl"}, {"status", "completed"}, {"message", ""},
+        {"violation", nullptr}, {"duration_s", 2.0}, {"simulated_s", 2.0}, {"wall_s", 0.1},
+        {"trace", "trace.csv"}, {"trace_sha256", sha},
+        {"events", {{"engage_start_s", 0.5}, {"unscrew_start_s", nullptr}, {"contact_loss_s", nullptr},
+                    {"screw_end_s", nullptr}, {"release_s", nullptr}, {"interaction_start_s", 1.0}}},
+        {"faults", {{{"fired_at_s", 1.2}}}},
+        {"metrics", {{"peak_human_force_n", 300.0}}},
+        {"checks", {Check("iso_transient_force_human", false, 300.0, 280.0, "N", 1.234),
+                    Check("iso_quasi_static_force_human", true, 25.0, 140.0, "N", nullptr)}},
+        {"notes", {"iso_transfer_energy_human not checked: no limit"}},
+        {"golden", {{"pass", false}, {"file", golden_file.string()}, {"provenance", "p"},
+                    {"failures", {"f_human_peak: leaves its band first at t = 1.225 s; largest deviation 275 N"}}}},
+        {"verdict", "fail"},
+        {"reasons", {"iso_transient_force_human: 300 N > 280 N at t = 1.234 s"}},
+        {"expected_failures", nlohmann::json::array()}};
+    WriteAll(out / "human_push" / "ctrl" / "summary.json", run.dump(2));
+    nlohmann::json suite = {{"faultbench_version", "0.1.0"}, {"git_commit", "abc"}, {"bullet_version", "3.24"},
+                            {"compiler", "GNU"}, {"iso_table", std::string(FAULTBENCH_SOURCE_DIR) + "/bench/data/iso_ts_15066.json"},
+                            {"iso_edition_note", "secondary sources"}, {"golden_dir", (root / "golden").string()},
+                            {"blessed", false}, {"jobs", 1}, {"wall_s", 0.2}, {"control_dt_s", 0.001},
+                            {"physics_substeps", 2}, {"interrupted", false}, {"runs", {run}}};
+    WriteAll(out / "summary.json", suite.dump(2));
+  }
+  ~Folder() { fs::remove_all(root); }
+  ReportResult Render(long long date = 1700000000) const {
+    ReportOptions o;
+    o.out = out;
+    o.contact_area_cm2 = {{"human", 6.0}};
+    o.date_epoch_s = date;
+    return WriteReport(o);
+  }
+};
+
+TEST(Decimation, ASingleSampleSpikeSurvivesEveryColumnCount) {
+  std::vector<double> t, v;
+  for (int i = 0; i < 40000; ++i) {
+    t.push_back(i * 1e-3);
+    v.push_back(i == 23456 ? 100.0 : std::sin(i * 1e-3));
+  }
+  for (int columns : {7, 100, 686, 1000}) {
+    const ColumnEnvelope e = DecimateMinMax(t, v, v, 0.0, 40.0, columns);
+    // Oracle: the spike's column by direct arithmetic.
+    const auto c = static_cast<size_t>(23.456 / 40.0 * columns);
+    EXPECT_EQ(e.hi[c], 100.0) << columns;
+    double others = -1e9;
+    for (size_t i = 0; i < e.hi.size(); ++i) {
+      if (i != c) others = std::max(others, e.hi[i]);
+    }
+    EXPECT_LE(others, 1.0) << columns;
+  }
+}
+
+TEST(Decimation, TheSvgPathReachesTheSpike) {
+  std::vector<double> t, v;
+  for (int i = 0; i < 40000; ++i) {
+    t.push_back(i * 1e-3);
+    v.push_back(i == 23456 ? 100.0 : 0.0);
+  }
+  SvgPlot plot;
+  plot.t1_s = 40.0;
+  plot.y_min = 0.0;
+  plot.y_max = 100.0;
+  plot.series.push_back({"x", "#000", &t, &v, &v});
+  const std::string svg = plot.Render();
+  // The plot area is y = 26 (top, value 100) to height - 34 (value 0).
+  const std::smatch m = [&] {
+    std::smatch s;
+    std::regex_search(svg, s, std::regex("<path d=\"([^\"]*)\" fill=\"none\""));
+    return s;
+  }();
+  ASSERT_FALSE(m.empty());
+  const std::string d = m[1];
+  EXPECT_NE(d.find(",26.0"), std::string::npos) << d;
+}
+
+TEST(PlotFile, RoundTripKeepsTheEnvelopeOfEachWindow) {
+  const Trace trace = SyntheticTrace(300.0);
+  const fs::path file = fs::temp_directory_path() / "fb_plot_roundtrip.csv";
+  WritePlotFile(trace, file);
+  const PlotData p = ReadPlotFile(file);
+  ASSERT_EQ(p.fine.window_ticks, kPlotFineWindowTicks);
+  ASSERT_EQ(p.fine.t_s.size(), 400u);
+  // Window 246 holds ticks 1230..1234: the spike.
+  EXPECT_EQ(p.fine.max.at("f_human_peak")[246], 300.0);
+  EXPECT_NEAR(p.fine.min.at("f_human_peak")[246], 20.0 + 5.0 * std::sin(1.230), 1e-5);
+  // e_total = e_kin(k-1) + u_spring(k).
+  EXPECT_NEAR(p.fine.max.at("e_total_j")[10], 0.01 * 0.053 + 0.02, 1e-7);
+  EXPECT_EQ(p.golden.window_ticks, 25u);
+  EXPECT_EQ(p.golden.max.at("f_human_peak")[49], 300.0);
+  fs::remove(file);
+}
+
+TEST(PlotFile, ABadNumberIsReportedWithFileAndLine) {
+  const fs::path file = fs::temp_directory_path() / "fb_plot_bad.csv";
+  std::string text = PlotFileText(SyntheticTrace(1.0));
+  const size_t third = text.find('\n', text.find('\n', text.find('\n') + 1) + 1);
+  text.replace(third + 1, 1, "x");
+  WriteAll(file, text);
+  try {
+    ReadPlotFile(file);
+    FAIL() << "accepted a bad number";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), file.string() + ":4: column 1: bad number or wrong column count");
+  }
+  WriteAll(file, "# something else\n");
+  try {
+    ReadPlotFile(file);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(":1: not a faultbench plot file"), std::string::npos) << e.what();
+  }
+  fs::remove(file);
+}
+
+TEST(Report, TwoRenderingsWithTheSameDateAreByteIdentical) {
+  Folder f;
+  f.Render();
+  const std::string a = ReadAll(f.out / "report.html"), ma = ReadAll(f.out / "summary.md");
+  f.Render();
+  EXPECT_EQ(a, ReadAll(f.out / "report.html"));
+  EXPECT_EQ(ma, ReadAll(f.out / "summary.md"));
+  f.Render(1700000000 + 86400);
+  const std::string c = ReadAll(f.out / "report.html");
+  EXPECT_NE(a, c);
+  EXPECT_NE(c.find("2023-11-15"), std::string::npos);
+  EXPECT_NE(a.find("2023-11-14 22:13:20 UTC"), std::string::npos);
+}
+
+TEST(Report, AFailingRunShowsItsDecidingWindowAndFirstOutOfBandSignal) {
+  Folder f;
+  const ReportResult r = f.Render();
+  const std::string html = ReadAll(r.html);
+  EXPECT_NE(html.find("class=\"plot-decider\" data-check=\"iso_transient_force_human\""), std::string::npos);
+  EXPECT_NE(html.find("deciding sample: 300 N at t = 1.234 s"), std::string::npos);
+  EXPECT_NE(html.find("class=\"plot-golden\" data-signal=\"f_human_peak\""), std::string::npos);
+  EXPECT_NE(html.find("first out of band t = 1.225 s"), std::string::npos);
+  EXPECT_NE(html.find("<tr class=\"run\" data-run=\"human_push/ctrl\">"), std::string::npos);
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org/2000/svg"));  // no other URL
+  const std::string md = ReadAll(r.markdown);
+  EXPECT_NE(md.find("- **human_push/ctrl** (fail): iso_transient_force_human: 300 N > 280 N"), std::string::npos) << md;
+  EXPECT_EQ(md.find("<svg"), std::string::npos);
+}
+
+TEST(Verify, PassesFreshAndNamesTheFileAfterOneChangedByte) {
+  Folder f;
+  f.Render();
+  VerifyResult v = VerifyOutput(f.out);
+  EXPECT_TRUE(v.problems.empty()) << v.problems.front();
+  EXPECT_GE(v.files_checked, 8u);
+  for (const fs::path& file : {f.out / "human_push/ctrl/trace.csv", f.golden_file, f.out / "summary.json"}) {
+    const std::string original = ReadAll(file);
+    std::string changed = original;
+    changed[changed.size() / 2] ^= 1;
+    WriteAll(file, changed);
+    v = VerifyOutput(f.out);
+    ASSERT_EQ(v.problems.size(), 1u) << file;
+    EXPECT_EQ(v.problems[0].rfind(file.string() + ": SHA-256 mismatch (manifest.sha256 ", 0), 0u) << v.problems[0];
+    WriteAll(file, original);
+    EXPECT_TRUE(VerifyOutput(f.out).problems.empty());
+  }
+  fs::remove(f.out / "human_push/ctrl/plot.csv");
+  v = VerifyOutput(f.out);
+  ASSERT_EQ(v.problems.size(), 1u);
+  EXPECT_EQ(v.problems[0], (f.out / "human_push/ctrl/plot.csv").string() + ": missing (listed in manifest.sha256)");
+}
+
+TEST(Verify, AChangedReportIsNamed) {
+  Folder f;
+  f.Render();
+  WriteAll(f.out / "summary.md", ReadAll(f.out / "summary.md") + " ");
+  const VerifyResult v = VerifyOutput(f.out);
+  ASSERT_EQ(v.problems.size(), 1u);
+  EXPECT_EQ(v.problems[0].rfind((f.out / "summary.md").string() + ": SHA-256 mismatch (report.sha256 ", 0), 0u);
+}
+
+TEST(SummaryReader, AMissingFieldNamesFileAndPointer) {
+  Folder f;
+  nlohmann::json s = nlohmann::json::parse(ReadAll(f.out / "summary.json"));
+  s["runs"][0]["checks"][1].erase("limit");
+  WriteAll(f.out / "summary.json", s.dump());
+  try {
+    f.Render();
+    FAIL() << "rendered an incomplete summary";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), (f.out / "summary.json").string() +
+                                         ": /runs/0/checks/1/limit: missing (the report needs it)");
+  }
+  s["runs"][0]["checks"][1]["limit"] = "140";
+  WriteAll(f.out / "summary.json", s.dump());
+  try {
+    f.Render();
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), (f.out / "summary.json").string() +
+                                         ": /runs/0/checks/1/limit = \"140\": must be a number");
+  }
+}
+
+TEST(SummaryReader, APerRunSummaryThatDiffersIsNamed) {
+  Folder f;
+  const fs::path own = f.out / "human_push/ctrl/summary.json";
+  nlohmann::json r = nlohmann::json::parse(ReadAll(own));
+  r["verdict"] = "pass";
+  WriteAll(own, r.dump());
+  try {
+    f.Render();
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), own.string() + ": differs from " + (f.out / "summary.json").string() +
+                                         " /runs/0 (the output folder was changed after the run)");
+  }
+}
+
+TEST(ReportDate, SourceDateEpochIsValidated) {
+  setenv("SOURCE_DATE_EPOCH", "12x", 1);
+  try {
+    ReportDateEpoch();
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "SOURCE_DATE_EPOCH = '12x': must be a whole number of seconds since 1970-01-01 UTC (>= 0)");
+  }
+  setenv("SOURCE_DATE_EPOCH", "86400", 1);
+  EXPECT_EQ(ReportDateEpoch(), 86400);
+  unsetenv("SOURCE_DATE_EPOCH");
+}
+
+}  // namespace
+}  // namespace faultbench
