@@ -55,14 +55,18 @@ std::string Percent(double v) {
 std::string RunId(const RunView& r) { return r.case_name + "/" + r.controller; }
 std::string Anchor(const RunView& r) { return "run-" + r.case_name + "-" + r.controller; }
 
+double MarginAbs(const CheckView& c) {
+  const double m = c.lower_bound ? c.value - c.limit : c.limit - c.value;
+  // Round-off at the bound (e.g. 0.7000000000000002 J against 0.7 J) is 0.
+  return std::abs(m) <= 1e-12 * std::max(1.0, std::abs(c.limit)) ? 0.0 : m;
+}
+
 /// Margin of a check in % of its limit (positive = inside), when the limit is
 /// not 0 and the check is a bound (torque_reflex has none).
 std::optional<double> MarginPercent(const CheckView& c) {
   if (c.name == "torque_reflex" || c.limit == 0.0) return std::nullopt;
-  const double m = c.lower_bound ? c.value - c.limit : c.limit - c.value;
-  return 100.0 * m / std::abs(c.limit);
+  return 100.0 * MarginAbs(c) / std::abs(c.limit);
 }
-double MarginAbs(const CheckView& c) { return c.lower_bound ? c.value - c.limit : c.limit - c.value; }
 
 std::string MarginText(const CheckView& c) {
   if (c.name == "torque_reflex") return c.passed ? "no violation" : "violated";
@@ -131,8 +135,9 @@ struct RunData {
 
 struct Palette {
   static std::string For(size_t i) {
-    static const char* colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e",
-                                   "#8c564b", "#e377c2", "#17becf"};
+    // No red or purple: those are the limit lines.
+    static const char* colors[] = {"#1f77b4", "#2ca02c", "#ff7f0e", "#8c564b", "#17becf",
+                                   "#7f7f7f", "#bcbd22", "#e377c2"};
     return colors[i % 8];
   }
 };
@@ -182,10 +187,11 @@ struct Decider {
 /// The check with the smallest margin that has a plotted signal, and when
 /// its deciding sample is.
 std::optional<Decider> FindDecider(const RunView& r, const PlotData& plot,
-                                   const std::map<std::string, double>& area_cm2) {
+                                   const std::map<std::string, double>& area_cm2, bool iso_only) {
   std::optional<Decider> best;
   double best_margin = 0.0;
   for (const CheckView& c : r.checks) {
+    if (iso_only && !c.name.starts_with("iso_")) continue;
     Decider d;
     d.check = &c;
     const std::string ch = CheckChannel(c.name);
@@ -211,10 +217,12 @@ std::optional<Decider> FindDecider(const RunView& r, const PlotData& plot,
     // Failed checks first, then the smallest margin.
     const double key = c.passed ? *m : *m - 1e9;
     if (best && key >= best_margin) continue;
-    if (c.first_violation_s) {
-      d.t_s = *c.first_violation_s;
-    } else if (const auto t = DetailTime(c.detail)) {
+    // The worst value's time (the detail's "at t = ..."), else the first
+    // violation, else the extreme of the plotted envelope.
+    if (const auto t = DetailTime(c.detail)) {
       d.t_s = *t;
+    } else if (c.first_violation_s) {
+      d.t_s = *c.first_violation_s;
     } else {
       const std::vector<double>& v = c.lower_bound ? plot.fine.min.at(d.signal) : plot.fine.max.at(d.signal);
       size_t k = 0;
@@ -402,7 +410,7 @@ void Builder::Verdict() {
   h_ += "</tbody></table>";
   // One row per run.
   h_ += "<h3>Runs</h3><table id=\"runs\" class=\"grid\"><thead><tr><th>case</th><th>controller</th>"
-        "<th>verdict</th><th>ISO checks</th><th>promises</th><th>golden</th><th>closest margin</th>"
+        "<th>verdict</th><th>ISO checks</th><th>reflex, promises</th><th>golden</th><th>closest margin</th>"
         "<th>first reason</th></tr></thead><tbody>";
   for (const RunView& r : s_.runs) {
     size_t iso = 0, iso_fail = 0, prom = 0, prom_fail = 0;
@@ -420,8 +428,12 @@ void Builder::Verdict() {
     if (!r.full) {
       h_ += "<td colspan=\"4\" class=\"na\">no checks: " + H(r.status) + "</td>";
     } else {
-      h_ += "<td>" + std::to_string(iso - iso_fail) + "/" + std::to_string(iso) + " pass</td><td>" +
-            std::to_string(prom - prom_fail) + "/" + std::to_string(prom) + " pass</td><td>" + golden +
+      auto count = [](size_t n, size_t failed, const char* none) {
+        return n == 0 ? std::string("<span class=\"na\">") + none + "</span>"
+                      : std::to_string(n - failed) + "/" + std::to_string(n) + " pass";
+      };
+      h_ += "<td>" + count(iso, iso_fail, "no body region") + "</td><td>" +
+            count(prom, prom_fail, "reflex only") + "</td><td>" + golden +
             "</td><td>" + (closest ? H(closest->name) + ": " + H(MarginText(*closest)) : "—") + "</td>";
     }
     h_ += "<td>" + (r.reasons.empty() ? std::string("—") : H(r.reasons.front())) + "</td></tr>";
@@ -666,17 +678,25 @@ void Builder::RunPage(const RunData& d) {
       plot.series.push_back(series(name, ch + (judged ? " (judged)" : ""), color++));
       for (const CheckView& c : r.checks) {
         if (c.name == "iso_transient_force_" + ch) plot.hlines.push_back({c.limit, ch + " transient limit", "#d62728"});
-        if (c.name == "iso_quasi_static_force_" + ch) plot.hlines.push_back({c.limit, ch + " quasi-static limit", "#ff7f0e"});
+        if (c.name == "iso_quasi_static_force_" + ch) plot.hlines.push_back({c.limit, ch + " quasi-static limit", "#7b3294"});
       }
     }
     if (p.fine.Has("f_ext_n")) plot.series.push_back(series("f_ext_n", "|O_F_ext| (estimate)", 7));
     h_ += "<figure class=\"plot-forces\">" + plot.Render() + "</figure>";
   }
-  // 2. The deciding window.
-  if (const std::optional<Decider> dec = FindDecider(r, p, o_.contact_area_cm2)) {
+  // 2. The deciding windows: of the smallest margin, and of the smallest
+  // ISO margin when that is another check.
+  std::vector<Decider> deciders;
+  if (const std::optional<Decider> dec = FindDecider(r, p, o_.contact_area_cm2, false)) deciders.push_back(*dec);
+  if (const std::optional<Decider> iso = FindDecider(r, p, o_.contact_area_cm2, true)) {
+    if (deciders.empty() || deciders[0].check != iso->check) deciders.push_back(*iso);
+  }
+  for (size_t i = 0; i < deciders.size(); ++i) {
+    const Decider* dec = &deciders[i];
+    const char* which = i == 0 ? "smallest margin of this run" : "smallest ISO/TS 15066 margin";
     const CheckView& c = *dec->check;
     SvgPlot plot;
-    plot.title = "Deciding window: " + c.name + " (smallest margin of this run)";
+    plot.title = "Deciding window: " + c.name + " (" + std::string(which) + ")";
     plot.y_label = c.unit;
     plot.t0_s = std::max(0.0, dec->t_s - 0.25);
     plot.t1_s = std::min(t_end, dec->t_s + 0.25);
@@ -684,6 +704,7 @@ void Builder::RunPage(const RunData& d) {
     plot.vlines = events;
     plot.series.push_back(series(dec->signal, dec->signal + (dec->scale != 1.0 ? " / area" : ""), 0, dec->scale));
     plot.hlines.push_back({c.limit, std::string(c.lower_bound ? "lower" : "upper") + " limit " + Num(c.limit) + " " + c.unit, "#d62728"});
+    if (c.first_violation_s) plot.vlines.push_back({*c.first_violation_s, "first violation", "#d62728"});
     plot.markers.push_back({dec->t_s, c.value, "deciding sample: " + Num(c.value) + " " + c.unit +
                                                     " at t = " + Num(dec->t_s, 7) + " s"});
     h_ += "<figure class=\"plot-decider\" data-check=\"" + H(c.name) + "\">" + plot.Render() +
@@ -743,6 +764,9 @@ void Builder::RunPage(const RunData& d) {
   // 4. Energy.
   {
     SvgPlot plot;
+    plot.width = 550;
+    plot.height = 230;
+    plot.legend_width = 110;
     plot.title = "Energy: E_total (bench-side) and kinetic energy";
     plot.y_label = "J";
     plot.t1_s = t_end;
@@ -756,6 +780,9 @@ void Builder::RunPage(const RunData& d) {
     h_ += "<div class=\"pair\"><figure>" + plot.Render() + "</figure>";
     if (p.fine.Has("ctl_e_tank_j")) {
       SvgPlot tank;
+      tank.width = 550;
+      tank.height = 230;
+      tank.legend_width = 110;
       tank.title = "Tank energy";
       tank.y_label = "J";
       tank.t1_s = t_end;
@@ -769,6 +796,9 @@ void Builder::RunPage(const RunData& d) {
     }
     if (p.fine.Has("p_ctrl_w")) {
       SvgPlot power;
+      power.width = 550;
+      power.height = 230;
+      power.legend_width = 110;
       power.title = "Power injected by the controller's torque";
       power.y_label = "W";
       power.t1_s = t_end;
@@ -782,6 +812,9 @@ void Builder::RunPage(const RunData& d) {
              {"tcp_z", "TCP height", "m"}, {"screw_rise_m", "Screw rise", "m"}}) {
       if (!p.fine.Has(sig)) continue;
       SvgPlot plot2;
+      plot2.width = 550;
+      plot2.height = 230;
+      plot2.legend_width = 110;
       plot2.title = title;
       plot2.y_label = unit;
       plot2.t1_s = t_end;

@@ -72,7 +72,7 @@ ColumnEnvelope DecimateMinMax(const std::vector<double>& t_s, const std::vector<
 }
 
 std::string SvgPlot::Render() const {
-  const double left = 64, right = 150, top = 26, bottom = 34;
+  const double left = 64, right = legend_width, top = 26, bottom = 34;
   const double pw = width - left - right, ph = height - top - bottom;
   const int columns = std::max(1, static_cast<int>(pw));
   // Envelopes and the y range.

@@ -56,7 +56,9 @@ struct SvgMarker {
 struct SvgPlot {
   std::string title, y_label;
   double t0_s = 0.0, t1_s = 1.0;
-  int width = 900, height = 260;
+  int width = 1110, height = 260;
+  /// Room right of the plot area for the legend, px.
+  int legend_width = 200;
   std::vector<SvgSeries> series;
   std::vector<SvgHLine> hlines;
   std::vector<SvgVLine> vlines;
