@@ -8,3 +8,17 @@ target_compile_definitions(gate_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:fault
   FAULTBENCH_NAN_PLUGIN="$<TARGET_FILE:fb_test_plugin_nan_torque>"
   FAULTBENCH_WRONG_ABI_PLUGIN="$<TARGET_FILE:fb_test_plugin_wrong_abi>")
 add_dependencies(gate_test faultbench fb_test_plugin_nan_torque fb_test_plugin_wrong_abi)
+# The report in a real browser: only with the test-only package chromium
+# (ci/install-deps --tests); the main job does not need it.
+find_program(FAULTBENCH_CHROMIUM chromium)
+find_program(FAULTBENCH_PDFTOTEXT pdftotext)
+if(FAULTBENCH_CHROMIUM AND FAULTBENCH_PDFTOTEXT)
+  faultbench_add_test(report_browser_test TIER e2e SOURCES report_browser_test.cpp LIBS
+    TIMEOUT 300)
+  target_compile_definitions(report_browser_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>"
+    FAULTBENCH_CHROMIUM="${FAULTBENCH_CHROMIUM}")
+  add_dependencies(report_browser_test faultbench)
+else()
+  message(STATUS "report_browser_test not built: needs chromium and pdftotext "
+                 "(ci/install-deps --tests)")
+endif()

@@ -538,12 +538,15 @@ void Builder::System() {
   h_ += "<tr><th>Force estimate</th><td>O_F_ext = first-order low-pass of the true wrench, K_O = "
         "100 1/s</td></tr></table>";
   // Controllers.
-  h_ += "<h3>Controllers</h3><table class=\"grid\"><thead><tr><th>controller</th><th>parameter "
-        "hash (golden metadata)</th><th>declared promises</th></tr></thead><tbody>";
+  h_ += "<h3>Controllers</h3><table class=\"grid\"><thead><tr><th>controller</th><th>hash of the "
+        "parameters given (golden metadata)</th><th>declared promises</th></tr></thead><tbody>";
   std::map<std::string, std::pair<std::set<std::string>, std::set<std::string>>> ctrl;
   for (const RunData& d : runs_) {
     auto& entry = ctrl[d.run->controller];
-    if (d.golden) entry.first.insert(d.golden->metadata.controller_params_sha256.substr(0, 16) + "…");
+    if (d.golden) {
+      const std::string& h = d.golden->metadata.controller_params_sha256;
+      entry.first.insert(h.substr(0, 16) + "…" + (h == Sha256Hex("{}") ? " = {} (defaults)" : ""));
+    }
     for (const CheckView& c : d.run->checks) {
       if (c.name == "energy_total" || c.name == "tank_bounds" || c.name == "passivity") {
         entry.second.insert(c.name + " (" + c.limit_source + ")");
@@ -598,7 +601,7 @@ void Builder::ContactTable() {
   h_ += "<section id=\"contact\"><h2>5. Contact cases</h2><table class=\"grid contact\"><thead><tr>"
         "<th>run</th><th>channel</th><th>peak transient force</th><th>transient pressure</th>"
         "<th>quasi-static force</th><th>energy</th><th>verdict</th><th>golden</th>"
-        "<th>reproduce (expected trace SHA-256)</th></tr></thead><tbody>";
+        "</tr></thead><tbody>";
   size_t rows = 0;
   for (const RunView& r : s_.runs) {
     std::vector<std::string> channels;
@@ -616,7 +619,9 @@ void Builder::ContactTable() {
           }
         }
         for (const std::string& n : r.notes) {
-          if (n.starts_with(prefix + ch + " not checked")) return "<td class=\"na\">n/a<br><small>" + H(n.substr(n.find(':') + 2)) + "</small></td>";
+          if (n.starts_with(prefix + ch + " not checked")) {
+            return "<td class=\"na\" title=\"" + H(n) + "\">n/a<br><small>no limit in the table</small></td>";
+          }
         }
         return std::string("<td class=\"na\">not checked</td>");
       };
@@ -625,11 +630,12 @@ void Builder::ContactTable() {
             "</td>" + cell("iso_transient_force_") + cell("iso_transient_pressure_") +
             cell("iso_quasi_static_force_") + cell("iso_transfer_energy_") + "<td class=\"v-" +
             r.verdict + "\">" + r.verdict + "</td><td>" +
-            (r.golden.pass ? "match" : "<b>differs</b>") + "</td><td><code class=\"cmd\">" +
-            H(Reproduce(r)) + "</code><br><small><code>" + H(r.trace_sha256) + "</code></small></td></tr>";
+            (r.golden.pass ? "match" : "<b>differs</b>") + "</td></tr><tr class=\"repro\"><td colspan=\"8\">"
+            "reproduce: <code class=\"cmd\">" + H(Reproduce(r)) + "</code> → trace SHA-256 <code>" +
+            H(r.trace_sha256) + "</code></td></tr>";
     }
   }
-  if (rows == 0) h_ += "<tr><td colspan=\"9\">no run has a channel assigned to a body region</td></tr>";
+  if (rows == 0) h_ += "<tr><td colspan=\"8\">no run has a channel assigned to a body region</td></tr>";
   h_ += "</tbody></table><p class=\"note\">Reproduce: run the command from a checkout of commit <code>" +
         H(s_.git_commit) + "</code>; its <code>OUT/&lt;case&gt;/&lt;controller&gt;/summary.json</code> "
         "must show the trace SHA-256 above (the trace is bit-identical).</p></section>";
@@ -862,18 +868,24 @@ void Builder::Paper() {
   }
   auto metric = [&](const char* c, const char* m) -> std::string {
     const nlohmann::json& v = pp[c]->metrics.contains(m) ? pp[c]->metrics[m] : nlohmann::json(nullptr);
-    return v.is_number() ? Num(v.get<double>(), 3) + " N" : "—";
+    if (!v.is_number()) return "—";
+    return Num(v.get<double>(), 3) + " N" + (v.get<double>() == 0.0 ? " (no touch)" : "");
   };
+  const char* why[] = {
+      "no documented reason for the difference yet (open item)",
+      "after the loss the force loop pushes with at most f_d(1+k_p) + 10 ≈ 28 N; the paper saw ≈ 26 N "
+      "(controllers/README.md, force_integral_limit_n)",
+      "0 N: nothing was touched after the event (bench/README.md, Metrics: 0 when nothing is touched)"};
   h_ += "<table class=\"grid\" id=\"paper-table\"><thead><tr><th>controller</th><th>published, "
         "after contact loss</th><th>bench true</th><th>bench estimate</th><th>published, after "
-        "the push</th><th>bench true</th><th>bench estimate</th></tr></thead><tbody>";
+        "the push</th><th>bench true</th><th>bench estimate</th><th>why the bench differs</th></tr></thead><tbody>";
   for (int i = 0; i < 3; ++i) {
     h_ += "<tr><td>" + std::string(order[i]) + "</td><td class=\"num\">" + Num(published_loss[i]) +
           " N</td><td class=\"num\">" + metric(order[i], "impact_force_contact_loss_n") +
           "</td><td class=\"num\">" + metric(order[i], "impact_f_ext_contact_loss_n") +
           "</td><td class=\"num\">" + Num(published_push[i]) + " N</td><td class=\"num\">" +
           metric(order[i], "impact_force_after_push_n") + "</td><td class=\"num\">" +
-          metric(order[i], "impact_f_ext_after_push_n") + "</td></tr>";
+          metric(order[i], "impact_f_ext_after_push_n") + "</td><td class=\"note\">" + why[i] + "</td></tr>";
   }
   h_ += "</tbody></table><p>Published reductions by the energy-aware controller: 91 / 95 / 92 %. "
         "Bench reductions of the true force (energy-aware against impedance, against hybrid): ";
@@ -1032,6 +1044,8 @@ svg .marker{fill:none;stroke:#d62728;stroke-width:2.5}svg .mk{fill:#d62728;font-
 table.calc td{font-size:12px}
 table.manifest td{font-size:11px}
 td.sign{height:34px}
+table.approval th:first-child{width:110px}
+tr.repro td{font-size:12px;color:var(--muted);border-top:none;padding-bottom:8px}
 .run-page{margin-top:28px}
 @media print{
  body{max-width:none;padding:0;font-size:11px}
