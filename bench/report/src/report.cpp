@@ -749,7 +749,15 @@ void Builder::RunPage(const RunData& d) {
         plot.series.push_back({"golden band ± tolerance", "#7f7f7f", &d.golden->window_t_s, lo, hi, 1.0, true});
         plot.series.push_back({"this run", Palette::For(0), &p.golden.t_s, &p.golden.min.at(sig), &p.golden.max.at(sig), 1.0, false});
         if (oob) plot.vlines.push_back({oob->second, "first out of band t = " + Num(oob->second, 6) + " s", "#d62728"});
-        h_ += "<figure class=\"plot-golden\" data-signal=\"" + H(sig) + "\">" + plot.Render() +
+        std::string zoom;
+        if (oob) {
+          SvgPlot z = plot;
+          z.title = "Golden band: " + sig + ", zoom on where it first leaves its band";
+          z.t0_s = std::max(0.0, oob->second - 0.5);
+          z.t1_s = std::min(t_end, oob->second + 1.0);
+          zoom = z.Render();
+        }
+        h_ += "<figure class=\"plot-golden\" data-signal=\"" + H(sig) + "\">" + plot.Render() + zoom +
               "<figcaption>Golden <code>" + H(r.golden.file) + "</code>: " +
               (r.golden.pass ? "the run is inside its band everywhere (tolerance abs " + Num(gs->tolerance.abs) +
                                    ", rel " + Num(gs->tolerance.rel) + ", shift " + Num(gs->tolerance.shift_s) + " s)."

@@ -60,13 +60,24 @@ ColumnEnvelope DecimateMinMax(const std::vector<double>& t_s, const std::vector<
   e.hi.assign(e.lo.size(), kNaN);
   if (columns <= 0 || !(t1_s > t0_s)) return e;
   const size_t n = std::min({t_s.size(), lo.size(), hi.size()});
+  const double scale = columns / (t1_s - t0_s);
+  const auto last = static_cast<long>(e.lo.size()) - 1;
   for (size_t i = 0; i < n; ++i) {
     const double t = t_s[i];
-    if (t < t0_s || t > t1_s) continue;
-    auto c = static_cast<size_t>(std::floor((t - t0_s) / (t1_s - t0_s) * columns));
-    c = std::min(c, e.lo.size() - 1);
-    if (std::isnan(e.lo[c]) || lo[i] < e.lo[c]) e.lo[c] = lo[i];
-    if (std::isnan(e.hi[c]) || hi[i] > e.hi[c]) e.hi[c] = hi[i];
+    // Sample i stands for [t_i, t_{i+1}): a window of an envelope file, or
+    // one tick. It covers its own column and, when the data is sparser than
+    // the columns (a zoom), every column up to the next sample's.
+    const double next = i + 1 < n ? t_s[i + 1] : t;
+    if (t > t1_s || next < t0_s || (i + 1 == n && t < t0_s)) continue;
+    long c0 = static_cast<long>(std::floor((t - t0_s) * scale));
+    long c1 = i + 1 < n ? static_cast<long>(std::floor((next - t0_s) * scale)) - 1 : c0;
+    c0 = std::clamp(c0, 0L, last);
+    c1 = std::clamp(std::max(c1, c0), 0L, last);
+    for (long c = c0; c <= c1; ++c) {
+      const auto k = static_cast<size_t>(c);
+      if (std::isnan(e.lo[k]) || lo[i] < e.lo[k]) e.lo[k] = lo[i];
+      if (std::isnan(e.hi[k]) || hi[i] > e.hi[k]) e.hi[k] = hi[i];
+    }
   }
   return e;
 }

@@ -319,3 +319,24 @@ TEST(ReportDate, SourceDateEpochIsValidated) {
 
 }  // namespace
 }  // namespace faultbench
+
+namespace faultbench {
+namespace {
+
+TEST(Decimation, SparseWindowsFillTheColumnsUpToTheNextWindow) {
+  // Three 25 ms windows drawn over 75 ms in 30 columns: 10 columns each.
+  const std::vector<double> t = {0.0, 0.025, 0.05}, lo = {1, 2, 3}, hi = {4, 5, 6};
+  const ColumnEnvelope e = DecimateMinMax(t, lo, hi, 0.0, 0.075, 30);
+  for (size_t c = 0; c < 30; ++c) {
+    const size_t w = c < 10 ? 0 : c < 20 ? 1 : 2;
+    if (w == 2 && c > 20) {
+      EXPECT_TRUE(std::isnan(e.lo[c])) << c;  // the last window covers its own column only
+      continue;
+    }
+    EXPECT_EQ(e.lo[c], lo[w]) << c;
+    EXPECT_EQ(e.hi[c], hi[w]) << c;
+  }
+}
+
+}  // namespace
+}  // namespace faultbench

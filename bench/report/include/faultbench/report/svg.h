@@ -16,10 +16,13 @@ struct ColumnEnvelope {
   std::vector<double> lo, hi;
 };
 
-/// Decimates samples (time `t_s[i]`, value range [`lo[i]`, `hi[i]`]; pass
-/// the same vector twice for raw samples) to `columns` pixel columns over
-/// [t0_s, t1_s]: sample i goes to column floor((t - t0)/(t1 - t0)·columns)
-/// (t1 to the last column); samples outside the span are ignored.
+/// Decimates samples (time `t_s[i]` ascending, value range [`lo[i]`,
+/// `hi[i]`]; pass the same vector twice for raw samples) to `columns` pixel
+/// columns over [t0_s, t1_s]. Sample i stands for [t_i, t_{i+1}): it goes to
+/// column floor((t_i - t0)/(t1 - t0)·columns) and to every further column
+/// before the next sample's (so a zoom on envelope windows is a step, not a
+/// zigzag); the last sample to its own column. Columns are clamped to the
+/// span; samples wholly outside it are ignored.
 ColumnEnvelope DecimateMinMax(const std::vector<double>& t_s, const std::vector<double>& lo,
                               const std::vector<double>& hi, double t0_s, double t1_s,
                               int columns);
