@@ -12,7 +12,8 @@ install(TARGETS ${FB_LIBRARIES} faultbench_core faultbench_determinism faultbenc
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY bench/common/include/ bench/model/include/ bench/sim/include/
-                  bench/task/include/ bench/gate/include/ bench/run/include/
+                  bench/task/include/ bench/gate/include/ bench/report/include/
+                  bench/run/include/
                   controllers/include/ faults/include/
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(FB_SHARE ${CMAKE_INSTALL_DATADIR}/faultbench)
