@@ -340,3 +340,29 @@ TEST(Decimation, SparseWindowsFillTheColumnsUpToTheNextWindow) {
 
 }  // namespace
 }  // namespace faultbench
+
+namespace faultbench {
+namespace {
+
+TEST(Report, RegressionShowsVerdictChangesAndMetricDeltasAgainstTheBaseline) {
+  Folder now;
+  // The baseline: a copy whose run passed with a smaller peak.
+  const fs::path base = now.root / "base";
+  fs::create_directories(base / "human_push" / "ctrl");
+  nlohmann::json s = nlohmann::json::parse(ReadAll(now.out / "summary.json"));
+  s["runs"][0]["verdict"] = "pass";
+  s["runs"][0]["metrics"]["peak_human_force_n"] = 250.0;
+  WriteAll(base / "summary.json", s.dump());
+  WriteAll(base / "human_push" / "ctrl" / "summary.json", s["runs"][0].dump());
+  ReportOptions o;
+  o.out = now.out;
+  o.baseline = base;
+  o.contact_area_cm2 = {{"human", 6.0}};
+  const std::string html = ReadAll(WriteReport(o).html);
+  EXPECT_NE(html.find("<b>pass → fail</b>"), std::string::npos);
+  EXPECT_NE(html.find("peak_human_force_n: 250.0 → 300.0 (Δ 50)"), std::string::npos);
+  EXPECT_NE(html.find("1 verdict change(s)"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace faultbench
