@@ -1034,7 +1034,8 @@ td.num{text-align:right;white-space:nowrap}
 td.na{color:var(--muted)}
 .v-pass{color:var(--pass);font-weight:bold}.v-fail{color:var(--fail);font-weight:bold}.v-error{color:var(--error);font-weight:bold}
 td.v-pass{background:#e9f7ee}td.v-fail{background:#fdecee}td.v-error{background:#f3edfc}
-#matrix td,#matrix th{text-align:center}#matrix td a{color:inherit}
+#matrix td,#matrix th{text-align:center}td.v-pass a,td.v-fail a,td.v-error a{color:inherit}
+td.na span,span.na{color:var(--muted)}
 code{font:12px "DejaVu Sans Mono",monospace;background:#f3f4f6;padding:0 3px;border-radius:3px;word-break:break-all}
 code.cmd{display:inline-block;white-space:pre-wrap}
 .note{color:var(--muted);font-size:13px}
