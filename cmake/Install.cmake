@@ -32,7 +32,8 @@ install(TARGETS ${FB_LIBRARIES} faultbench_core faultbench_determinism faultbenc
 #                                 and gate), so it cannot live in one's src/
 # (faults/json_fields.h is gone: its reader is common/strict_json.h.)
 install(DIRECTORY bench/common/include/ bench/model/include/ bench/sim/include/
-                  bench/task/include/ bench/gate/include/ bench/run/include/
+                  bench/task/include/ bench/gate/include/ bench/report/include/
+                  bench/run/include/
                   controllers/include/ faults/include/
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(FB_SHARE ${CMAKE_INSTALL_DATADIR}/faultbench)
