@@ -185,6 +185,26 @@ Trigger ReadTrigger(const json& value, const std::string& location, double durat
   return trigger;
 }
 
+// Every human contact is judged against a body area: a fault that puts a
+// person's body in contact with the robot (its channel below) needs an
+// ISO/TS 15066 area for that channel in body_regions.
+void RequireHumanContactRegions(const Scenario& s, const std::string& file) {
+  static const std::map<std::string, std::string> kHumanContactChannel = {{"human_push", "human"}};
+  for (const FaultSpec& spec : s.faults) {
+    const auto it = kHumanContactChannel.find(spec.type);
+    if (it == kHumanContactChannel.end()) continue;
+    const std::string& channel = it->second;
+    const bool assigned = std::any_of(s.regions.begin(), s.regions.end(),
+                                      [&](const RegionAssignment& r) { return r.channel == channel; });
+    if (assigned) continue;
+    throw InputError(file + ": /body_regions/" + channel + " is missing: " + spec.pointer + " (" +
+                     spec.type + ") is a human contact on channel \"" + channel +
+                     "\", and every human contact must be judged against an ISO/TS 15066 body "
+                     "area: give \"body_regions\": {\"" + channel +
+                     "\": <integer in [1, 29]>} (e.g. 22 = palm, 15 = forearm muscle)");
+  }
+}
+
 }  // namespace
 
 const std::vector<std::string>& OverridableControllerNames() {
@@ -277,6 +297,7 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
       s.regions.push_back({channel, v.get<int>()});
     }
   }
+  RequireHumanContactRegions(s, f);
   if (root.Has("expected_failures")) {
     s.expected_failures =
         ReadExpectedFailures(root.Get("expected_failures"), root.Location("expected_failures"));

@@ -72,8 +72,10 @@ TEST(Schema, IsDraft202012AndNamesTheRequiredTopLevelKeys) {
     doc.erase(key.get<std::string>());
     EXPECT_NE(LoadError(doc).find(": missing; required"), std::string::npos) << key;
   }
-  // Optional top-level keys may be left out.
+  // Optional top-level keys may be left out (body_regions only without a
+  // human contact: see Schema.HumanContactRequiresItsBodyRegion).
   json doc = ValidCase();
+  doc["faults"].erase(static_cast<std::size_t>(FaultIndex("human_push")));
   for (const std::string& key : Keys(schema["properties"])) {
     const auto& req = schema["required"];
     if (std::find(req.begin(), req.end(), key) == req.end()) doc.erase(key);
@@ -232,7 +234,7 @@ TEST(Schema, BodyRegionsAgree) {
   for (const std::string& channel : channels) {
     for (const json& number : {area["minimum"], area["maximum"]}) {
       json doc = ValidCase();
-      doc["body_regions"] = {{channel, number}};
+      doc["body_regions"][channel] = number;  // channel "human" stays assigned
       EXPECT_NO_THROW(Parse(doc.dump())) << channel << " " << number;
     }
     json doc = ValidCase();
@@ -242,6 +244,21 @@ TEST(Schema, BodyRegionsAgree) {
   json doc = ValidCase();
   doc["body_regions"]["not_in_schema"] = 1;
   EXPECT_EQ(AllowedFromError(LoadError(doc)), Keys(regions["properties"]));
+}
+
+TEST(Schema, HumanContactRequiresItsBodyRegion) {
+  // The schema's conditional: a human_push fault requires body_regions.human.
+  const json schema = Schema();
+  const json& rule = schema["allOf"].at(0);
+  EXPECT_EQ(rule["if"]["properties"]["faults"]["contains"]["properties"]["type"]["const"], "human_push");
+  EXPECT_EQ(rule["then"]["required"], json::array({"body_regions"}));
+  EXPECT_EQ(rule["then"]["properties"]["body_regions"]["required"], json::array({"human"}));
+  // The loader agrees.
+  json doc = ValidCase();
+  doc["body_regions"].erase("human");
+  EXPECT_NE(LoadError(doc).find("/body_regions/human is missing"), std::string::npos);
+  doc.erase("body_regions");
+  EXPECT_NE(LoadError(doc).find("/body_regions/human is missing"), std::string::npos);
 }
 
 TEST(Schema, ExpectedFailuresAgree) {
