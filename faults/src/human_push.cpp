@@ -10,20 +10,20 @@ FaultType HumanPushType() {
   const nlohmann::json direction = {0.0, 0.6, 0.8};
   FaultType t;
   t.type = "human_push";
-  t.summary = "a person pushes the drill housing with the palm (channel \"human\")";
+  t.summary = "a person pushes the drill housing (channel \"human\"; body region required)";
   t.params = {
       {"direction", FaultParamSpec::Kind::kDirection, "base frame, normalised", direction, {},
        "direction the hand pushes in"},
       {"speed_m_per_s", FaultParamSpec::Kind::kNumber, "m/s", 0.2, Interval::OpenClosed(0.0, 1.0),
-       "speed of the hand while pushing"},
+       "unloaded speed of the arm (its push force drops to zero there)"},
       {"max_displacement_m", FaultParamSpec::Kind::kNumber, "m", 0.34, Interval::OpenClosed(0.0, 0.6),
-       "the push stops advancing after this travel of the housing (paper: 0.34 m)"},
+       "the push holds after this travel of the housing (paper: 0.34 m)"},
       {"force_limit_n", FaultParamSpec::Kind::kNumber, "N", 60.0, Interval::OpenClosed(0.0, 300.0),
-       "or when the contact force reaches this (a person's push; ISO/TS 15066 hands: 140 N)"},
+       "cap of the arm's push force (a person's push; ISO/TS 15066 hands: 140 N)"},
       {"hold_s", FaultParamSpec::Kind::kNumber, "s", 0.5, Interval::Closed(0.0, 10.0),
        "hold at the stopping point before releasing"},
       {"release_speed_m_per_s", FaultParamSpec::Kind::kNumber, "m/s", 1.0,
-       Interval::OpenClosed(0.0, 3.0), "speed at which the hand withdraws"},
+       Interval::OpenClosed(0.0, 3.0), "speed at which the arm withdraws the body part"},
   };
   t.factory = [specs = t.params](const Trigger& trigger, const nlohmann::json& params,
                                  const std::string& where) -> std::unique_ptr<FaultInjector> {

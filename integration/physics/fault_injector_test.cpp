@@ -214,10 +214,10 @@ TEST_F(FaultCellTest, FaultInjectorHumanPushStartsTheHand) {
   EXPECT_EQ(push.release_speed_m_per_s, 1.0);
   TickAt(*fault, 0.4);
   EXPECT_FALSE(cell_.hand_active());
-  EXPECT_EQ(cell_.hand_phase(), 0);
+  EXPECT_EQ(cell_.hand_phase(), HandPhase::kIdle);
   TickAt(*fault, 0.5);
   EXPECT_TRUE(cell_.hand_active());
-  EXPECT_EQ(cell_.hand_phase(), 1);
+  EXPECT_EQ(cell_.hand_phase(), HandPhase::kPushing);
 }
 
 TEST_F(FaultCellTest, FaultInjectorHumanPushDefaults) {

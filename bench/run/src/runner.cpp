@@ -34,7 +34,7 @@ class CellHooks final : public TickHooks {
     v[2] = s.free ? 1.0 : 0.0;
     v[3] = s.head_sound ? 1.0 : 0.0;
     v[4] = cell_.recess_engaged() ? 1.0 : 0.0;
-    v[5] = cell_.hand_phase();
+    v[5] = HandPhaseValue(cell_.hand_phase());
     v[6] = task_.expected_rise_m();
     v[7] = task_.events().contact_loss_s ? 1.0 : 0.0;
   }
@@ -107,8 +107,8 @@ RunMetrics ComputeMetrics(const Trace& t, const TaskEvents& events) {
   };
   size_t push_start = rows, release = rows;
   for (size_t r = 0; r < rows; ++r) {
-    if (push_start == rows && t.at(r, hand) >= 1.0) push_start = r;
-    if (release == rows && t.at(r, hand) >= 3.0) release = r;
+    if (push_start == rows && t.at(r, hand) >= HandPhaseValue(HandPhase::kPushing)) push_start = r;
+    if (release == rows && t.at(r, hand) >= HandPhaseValue(HandPhase::kReleasing)) release = r;
   }
   m.contact_loss_time_s = events.contact_loss_s;
   if (events.contact_loss_s) {
@@ -140,6 +140,16 @@ RunMetrics ComputeMetrics(const Trace& t, const TaskEvents& events) {
   m.screw_rise_m = t.at(rows - 1, t.ColumnIndex("screw_rise_m"));
   m.screw_free = t.at(rows - 1, t.ColumnIndex("screw_free")) > 0.5;
   return m;
+}
+
+CellParams CellForScenario(const CellParams& cell, const Scenario& scenario, const IsoTable& iso) {
+  CellParams out = cell;
+  for (const RegionAssignment& region : scenario.regions) {
+    if (region.channel != "human") continue;
+    const BodyAreaLimits& area = iso.Area(region.area_number);
+    out.hand_body = {area.area_number, area.effective_mass_kg, area.spring_constant_n_per_m};
+  }
+  return out;
 }
 
 RunRecord RunCase(const Scenario& scenario, const ControllerEntry& entry,
@@ -179,7 +189,7 @@ RunRecord RunCase(const Scenario& scenario, const ControllerEntry& entry,
     config.q_initial = *q;
   }
   World world(config);
-  UnscrewingCell cell(world, settings.cell);
+  UnscrewingCell cell(world, CellForScenario(settings.cell, scenario, IsoTable::Load(settings.iso_table)));
   TaskParams task_params = settings.task;
   task_params.strategy = entry.strategy;
   UnscrewTask task(cell, task_params, cell.SeatedTcpPose());

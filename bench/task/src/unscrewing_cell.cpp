@@ -38,89 +38,138 @@ class RecessModel final : public ToolForceModel {
   const UnscrewingCell& cell_;
 };
 
-// The human hand: a palm plane moving along the push direction against a
-// sphere around the drill housing, with the ISO/TS 15066 hand stiffness and
-// a tissue damping: F = max(0, k δ + c δ̇) along the direction while δ > 0.
+HandBody::HandBody(double effective_mass_kg, double stiffness_n_per_m, double damping_n_s_per_m)
+    : mass_kg_(effective_mass_kg),
+      stiffness_n_per_m_(stiffness_n_per_m),
+      damping_n_s_per_m_(damping_n_s_per_m) {
+  FB_CHECK(mass_kg_ > 0.0 && stiffness_n_per_m_ > 0.0 && damping_n_s_per_m_ >= 0.0,
+           "hand body: m_eff = " << mass_kg_ << " kg, k = " << stiffness_n_per_m_
+                                 << " N/m, c = " << damping_n_s_per_m_ << " N s/m");
+}
+
+void HandBody::Place(double position_m, double velocity_m_per_s) {
+  position_m_ = position_m;
+  velocity_m_per_s_ = velocity_m_per_s;
+}
+
+double HandBody::ContactForce(double depth_m, double depth_rate_m_per_s) const {
+  if (depth_m <= 0.0) return 0.0;
+  return std::max(0.0, stiffness_n_per_m_ * depth_m + damping_n_s_per_m_ * depth_rate_m_per_s);
+}
+
+double HandBody::Step(double dt_s, double arm_force_n, double surface_m,
+                      double surface_velocity_m_per_s) {
+  const double h = dt_s / kSubsteps;
+  double impulse = 0.0;
+  for (int i = 0; i < kSubsteps; ++i) {
+    const double surface = surface_m + surface_velocity_m_per_s * (i * h);
+    const double f = ContactForce(position_m_ - surface, velocity_m_per_s_ - surface_velocity_m_per_s);
+    velocity_m_per_s_ += (arm_force_n - f) / mass_kg_ * h;
+    position_m_ += velocity_m_per_s_ * h;
+    impulse += f * h;
+  }
+  return impulse / dt_s;
+}
+
+double HandBody::Withdraw(double dt_s, double velocity_m_per_s, double surface_m,
+                          double surface_velocity_m_per_s) {
+  const double h = dt_s / kSubsteps;
+  double impulse = 0.0;
+  velocity_m_per_s_ = velocity_m_per_s;
+  for (int i = 0; i < kSubsteps; ++i) {
+    const double surface = surface_m + surface_velocity_m_per_s * (i * h);
+    impulse += ContactForce(position_m_ - surface, velocity_m_per_s_ - surface_velocity_m_per_s) * h;
+    position_m_ += velocity_m_per_s_ * h;
+  }
+  return impulse / dt_s;
+}
+
+double HandPush::ArmForce_n(double since_start_s, double body_speed_m_per_s) const {
+  const double ramp = std::clamp(since_start_s / kRampUp_s, 0.0, 1.0);
+  const double velocity_factor = std::clamp(1.0 - body_speed_m_per_s / speed_m_per_s, 0.0, 1.0);
+  return force_limit_n * ramp * velocity_factor;
+}
+
+// The person's push on the drill housing (a sphere around a flange-frame
+// point): a HandBody of the cell's body mechanics, driven by the HandPush
+// arm law. Evaluated before every physics step.
 class HumanHand final : public ToolForceModel {
  public:
-  explicit HumanHand(const CellParams& params) : params_(params) {}
+  HumanHand(const CellParams& params, double step_dt_s)
+      : params_(params),
+        step_dt_s_(step_dt_s),
+        body_(params.hand_body.effective_mass_kg, params.hand_body.spring_constant_n_per_m,
+              params.hand_damping_n_s_per_m) {}
   std::string name() const override { return "human"; }
 
   void Start(const HandPush& push) {
     push_ = push;
     push_.direction.normalize();
-    phase_ = kStarting;
+    phase_ = HandPhase::kPushing;
+    starting_ = true;
   }
-  int phase() const { return phase_; }
+  HandPhase phase() const { return phase_; }
+  double arm_force_n() const { return arm_force_n_; }
+  const HandBody& body() const { return body_; }
 
   AppliedForce Compute(const PhysicsWorld& physics, int tool, double time_s) override {
     AppliedForce out;
-    if (phase_ == kIdle || phase_ == kDone) return out;
+    if (phase_ == HandPhase::kIdle || phase_ == HandPhase::kDone) return out;
     const Eigen::Vector3d& d = push_.direction;
     const Eigen::Vector3d housing =
         physics.FramePose("panda_link8") * params_.housing_point_in_flange_m;
-    const double housing_s = housing.dot(d);
-    const double dt = last_time_s_ < 0.0 ? 0.0 : time_s - last_time_s_;
-    last_time_s_ = time_s;
-    double hand_speed = 0.0;
+    const double surface = housing.dot(d) - params_.housing_radius_m;
+    const double surface_velocity = physics.PointVelocity(tool, housing).dot(d);
+    if (starting_) {
+      // The body part is laid on the housing, at zero depth and at rest
+      // relative to it.
+      starting_ = false;
+      body_.Place(surface, surface_velocity);
+      start_surface_m_ = surface;
+      push_start_s_ = time_s;
+    }
+    double force = 0.0;
+    arm_force_n_ = 0.0;
     switch (phase_) {
-      case kStarting:  // the palm is laid on the housing, then pushes
-        palm_s_ = housing_s - params_.housing_radius_m;
-        start_s_ = housing_s;
-        push_start_s_ = time_s;
-        phase_ = kPushing;
-        break;
-      case kPushing: {
-        // A person lays the hand on and speeds up over kRampUp_s; near the
-        // force limit the hand slows down (proportionally over the last
-        // 20 % of the limit) instead of hitting it at full speed.
-        constexpr double kRampUp_s = 0.25;
-        const double ramp = std::min(1.0, (time_s - push_start_s_) / kRampUp_s);
-        const double room =
-            std::clamp((push_.force_limit_n - force_n_) / (0.2 * push_.force_limit_n), 0.0, 1.0);
-        hand_speed = push_.speed_m_per_s * ramp * room;
-        palm_s_ += hand_speed * dt;
-        const bool far_enough = housing_s - start_s_ >= push_.max_displacement_m;
-        const bool at_limit = force_n_ >= 0.99 * push_.force_limit_n;
-        if (far_enough || at_limit) {
-          phase_ = kHolding;
+      case HandPhase::kPushing: {
+        arm_force_n_ = push_.ArmForce_n(time_s - push_start_s_, body_.velocity_m_per_s());
+        force = body_.Step(step_dt_s_, arm_force_n_, surface, surface_velocity);
+        const bool far_enough = surface - start_surface_m_ >= push_.max_displacement_m;
+        const bool stalled = arm_force_n_ >= 0.99 * push_.force_limit_n;
+        if (far_enough || stalled) {
+          phase_ = HandPhase::kHolding;
           hold_until_s_ = time_s + push_.hold_s;
+          hold_force_n_ = arm_force_n_;
         }
         break;
       }
-      case kHolding:
-        if (time_s >= hold_until_s_) phase_ = kReleasing;
+      case HandPhase::kHolding:
+        arm_force_n_ = std::min(hold_force_n_,
+                                push_.ArmForce_n(time_s - push_start_s_, body_.velocity_m_per_s()));
+        force = body_.Step(step_dt_s_, arm_force_n_, surface, surface_velocity);
+        if (time_s >= hold_until_s_) phase_ = HandPhase::kReleasing;
         break;
-      case kReleasing:
-        hand_speed = -push_.release_speed_m_per_s;
-        palm_s_ += hand_speed * dt;
-        if (palm_s_ < housing_s - params_.housing_radius_m - 0.05) phase_ = kDone;
+      case HandPhase::kReleasing:
+        force = body_.Withdraw(step_dt_s_, -push_.release_speed_m_per_s, surface, surface_velocity);
+        if (body_.position_m() < surface - 0.05) phase_ = HandPhase::kDone;
         break;
       default:
         break;
     }
-    const double depth = palm_s_ - (housing_s - params_.housing_radius_m);
-    force_n_ = 0.0;
-    if (depth > 0.0) {
-      const double rate = hand_speed - physics.PointVelocity(tool, housing).dot(d);
-      force_n_ = std::max(0.0, params_.hand_stiffness_n_per_m * depth +
-                                   params_.hand_damping_n_s_per_m * rate);
-    }
     out.point_m = housing - params_.housing_radius_m * d;
-    out.force_n = force_n_ * d;
+    out.force_n = force * d;
     return out;
   }
 
-  static constexpr int kIdle = 0, kPushing = 1, kHolding = 2, kReleasing = 3, kDone = 4,
-                       kStarting = 5;
-
  private:
   CellParams params_;
+  double step_dt_s_;
+  HandBody body_;
   HandPush push_;
-  int phase_ = kIdle;
-  double palm_s_ = 0.0, start_s_ = 0.0, hold_until_s_ = 0.0, force_n_ = 0.0;
-  double push_start_s_ = 0.0;
-  double last_time_s_ = -1.0;
+  HandPhase phase_ = HandPhase::kIdle;
+  bool starting_ = false;
+  double start_surface_m_ = 0.0, hold_until_s_ = 0.0, hold_force_n_ = 0.0;
+  double push_start_s_ = 0.0, arm_force_n_ = 0.0;
 };
 
 UnscrewingCell::UnscrewingCell(World& world, const CellParams& params)
@@ -143,7 +192,8 @@ UnscrewingCell::UnscrewingCell(World& world, const CellParams& params)
   world.AddChannel("head", head_id_);
   head_channel_ = world.ChannelIndex("head");
   recess_ = static_cast<RecessModel*>(&world.AddToolForceModel(std::make_unique<RecessModel>(*this)));
-  hand_ = static_cast<HumanHand*>(&world.AddToolForceModel(std::make_unique<HumanHand>(params)));
+  hand_ = static_cast<HumanHand*>(&world.AddToolForceModel(std::make_unique<HumanHand>(
+      params, world.config().control_dt_s / world.config().physics_substeps)));
 }
 
 UnscrewingCell::~UnscrewingCell() = default;
@@ -188,13 +238,13 @@ void UnscrewingCell::Update(double dt_s) {
 void UnscrewingCell::StartPush(const HandPush& push) { hand_->Start(push); }
 
 bool UnscrewingCell::hand_active() const {
-  const int phase = hand_->phase();
-  return phase != HumanHand::kIdle && phase != HumanHand::kDone;
+  const HandPhase phase = hand_->phase();
+  return phase != HandPhase::kIdle && phase != HandPhase::kDone;
 }
 
-int UnscrewingCell::hand_phase() const {
-  const int phase = hand_->phase();
-  return phase == HumanHand::kStarting ? HumanHand::kPushing : phase;
-}
+HandPhase UnscrewingCell::hand_phase() const { return hand_->phase(); }
+double UnscrewingCell::hand_arm_force_n() const { return hand_->arm_force_n(); }
+double UnscrewingCell::hand_body_position_m() const { return hand_->body().position_m(); }
+double UnscrewingCell::hand_body_velocity_m_per_s() const { return hand_->body().velocity_m_per_s(); }
 
 }  // namespace faultbench

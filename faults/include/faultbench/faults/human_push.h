@@ -1,6 +1,7 @@
-// Fault "human_push": a person pushes the drill housing with the palm
-// (paper, section IV: the human pushes the arm away in the interaction
-// phase). The hand is the cell's HumanHand force law (channel "human").
+// Fault "human_push": a person pushes the drill housing (paper, section IV:
+// the human pushes the arm away in the interaction phase). The body part is
+// the cell's HandBody with the mechanics of the case's body region for
+// channel "human", driven by the HandPush arm law (channel "human").
 #pragma once
 
 #include <Eigen/Core>
@@ -12,10 +13,10 @@ namespace faultbench {
 
 /// Fire: cell.StartPush(push) with the direction normalised. Typical
 /// trigger: phase "interaction" with a delay. Defaults (HandPush): direction
-/// [0, 0.6, 0.8] (sideways and up, base frame), 0.2 m/s, at most 0.34 m
-/// (paper), force limit 60 N (what a person applies by hand; below the
-/// ISO/TS 15066 hands/fingers quasi-static limit of 140 N), hold 0.5 s,
-/// release at 1 m/s.
+/// [0, 0.6, 0.8] (sideways and up, base frame), unloaded arm speed 0.2 m/s,
+/// hold after 0.34 m (paper), push force capped at 60 N (what a person
+/// applies by hand; below the ISO/TS 15066 hands/fingers quasi-static limit
+/// of 140 N), hold 0.5 s, release at 1 m/s.
 class HumanPush final : public FaultInjector {
  public:
   /// `push.direction` must be a unit vector.

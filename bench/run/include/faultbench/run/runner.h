@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "faultbench/gate/run_metrics.h"
+#include "faultbench/gate/safety.h"
 #include "faultbench/model/controller.h"
 #include "faultbench/sim/run_loop.h"
 #include "faultbench/task/scenario.h"
@@ -36,6 +37,9 @@ struct RunSettings {
   int physics_substeps = 2;
   CellParams cell;
   TaskParams task;
+  /// The ISO/TS 15066 table the body mechanics of the human contact come
+  /// from (the checks read the same file).
+  std::filesystem::path iso_table = DefaultIsoTablePath();
 };
 
 /// Everything one run produced.
@@ -56,6 +60,12 @@ struct RunRecord {
 RunRecord RunCase(const Scenario& scenario, const ControllerEntry& controller,
                   const ControllerFactory& make_controller, const FaultRegistry& faults,
                   const RunSettings& settings);
+
+/// `cell` with the hand's body mechanics (effective mass, spring constant)
+/// of the ISO/TS 15066 area the case assigns to channel "human" (unchanged
+/// when the case assigns none: such a case has no human contact, the case
+/// loader requires a region for every human contact).
+CellParams CellForScenario(const CellParams& cell, const Scenario& scenario, const IsoTable& iso);
 
 /// Computes the metrics from a run's trace and events.
 RunMetrics ComputeMetrics(const Trace& trace, const TaskEvents& events);

@@ -10,6 +10,58 @@
 
 namespace faultbench {
 
+/// Mechanics of the body area a human contact touches (ISO/TS 15066 Annex
+/// A, Table A.3): the effective mass of the body region and the effective
+/// spring constant of its tissue.
+struct BodyMechanics {
+  /// ISO/TS 15066 body area number (1-29) the numbers are from.
+  int area_number = 22;
+  double effective_mass_kg = 0.6;
+  double spring_constant_n_per_m = 75e3;
+};
+
+/// The body part of a person against the drill housing, along the push
+/// direction: a point mass m_eff (the body region's effective mass) at
+/// position s, touching the housing surface through a unilateral contact
+/// spring-damper (k of the region, tissue damping c), pushed by the arm
+/// behind it:
+///   contact force  F_c = max(0, k δ + c δ̇) while δ = s − s_surface > 0, else 0
+///   m_eff s̈ = F_arm − F_c
+/// Step() integrates this with semi-implicit Euler on kSubsteps equal
+/// sub-steps (the surface moving linearly over the step) and returns the
+/// mean contact force of the step, so the impulse the housing receives is
+/// exactly the one the body part loses. Gravity on the body part is carried
+/// by the person and not modelled.
+class HandBody {
+ public:
+  static constexpr int kSubsteps = 10;
+  HandBody(double effective_mass_kg, double stiffness_n_per_m, double damping_n_s_per_m);
+  /// Puts the body part at `position_m` with `velocity_m_per_s`.
+  void Place(double position_m, double velocity_m_per_s);
+  /// Advances by `dt_s` under the arm force `arm_force_n` (along the push;
+  /// negative pulls back) against a housing surface at `surface_m` moving
+  /// at `surface_velocity_m_per_s`. Returns the mean contact force on the
+  /// housing over the step, N (≥ 0).
+  double Step(double dt_s, double arm_force_n, double surface_m, double surface_velocity_m_per_s);
+  /// Moves the body part kinematically at `velocity_m_per_s` for `dt_s` (the
+  /// arm withdrawing it); returns the mean contact force as Step().
+  double Withdraw(double dt_s, double velocity_m_per_s, double surface_m,
+                  double surface_velocity_m_per_s);
+  double position_m() const { return position_m_; }
+  double velocity_m_per_s() const { return velocity_m_per_s_; }
+  /// Contact force for a depth and a depth rate, N (the force law).
+  double ContactForce(double depth_m, double depth_rate_m_per_s) const;
+
+ private:
+  double mass_kg_, stiffness_n_per_m_, damping_n_s_per_m_;
+  double position_m_ = 0.0, velocity_m_per_s_ = 0.0;
+};
+
+/// Phase of the human hand; the trace column hand_phase holds its number.
+enum class HandPhase : int { kIdle = 0, kPushing = 1, kHolding = 2, kReleasing = 3, kDone = 4 };
+/// The number the trace column hand_phase holds for `phase`.
+inline double HandPhaseValue(HandPhase phase) { return static_cast<double>(static_cast<int>(phase)); }
+
 /// Fixed parameters of the cell (defaults documented in bench/README.md).
 struct CellParams {
   // --- screw plate (an aluminium fixture block on the bench) ---
@@ -36,10 +88,14 @@ struct CellParams {
   // --- drill ---
   /// Spindle speed when on, rev/s (120 rpm: the screw rises 1.6 mm/s).
   double spindle_speed_rev_per_s = 2.0;
-  // --- human hand (ISO/TS 15066 region "Hands and fingers", palm) ---
-  /// Effective spring constant of the hand region (Table A.3: 75 N/mm).
-  double hand_stiffness_n_per_m = 75e3;
-  /// Damping of the hand's soft tissue, N·s/m.
+  // --- human hand: the body part that touches the drill housing ---
+  /// Mechanics of the body area the human contact touches (ISO/TS 15066
+  /// Annex A, Table A.3). The run sets it from the case's body region of
+  /// channel "human" (bench/data/iso_ts_15066.json); the default is area 22,
+  /// the palm (0.6 kg, 75 N/mm), for cells built without a case.
+  BodyMechanics hand_body;
+  /// Damping of the soft tissue of the contact, N·s/m (ζ ≈ 0.12 for the
+  /// palm, 0.09 for the forearm: an underdamped contact).
   double hand_damping_n_s_per_m = 50.0;
   /// Contact area between the palm and the drill housing, cm² (a 30 mm
   /// cylinder pressed into the palm over about 20 x 30 mm).
@@ -70,22 +126,39 @@ struct ScrewState {
   double axial_force_n = 0.0;
 };
 
-/// A push of the human hand on the drill housing. The palm is laid on the
-/// housing, speeds up to `speed_m_per_s` over 0.25 s, slows down over the
-/// last 20 % of the force limit, holds, and withdraws.
+/// A push of a person on the drill housing. The body part is laid on the
+/// housing at rest; the arm behind it pushes with a force that ramps up over
+/// kRampUp_s and saturates at force_limit_n, and that drops linearly with the
+/// body part's speed to zero at speed_m_per_s (the arm's force-velocity
+/// relation, Hill's relation linearised): F_arm = F_lim · ramp ·
+/// clamp(1 − v/v_max, 0, 1). The push force is therefore never above
+/// force_limit_n; when the robot pushes back harder, the arm yields. The
+/// contact force can exceed the limit only through the dynamics of the body
+/// part's mass on the contact spring. The push holds (the arm force no
+/// longer grows above its value then) once the arm is stalled at its full
+/// force (F_arm ≥ 99 % of the limit) or the housing has moved
+/// max_displacement_m; after hold_s the arm withdraws the body part at
+/// release_speed_m_per_s.
 struct HandPush {
+  /// Time over which the arm's force rises to the limit, s.
+  static constexpr double kRampUp_s = 0.25;
   /// Unit direction of the push in the base frame.
   Eigen::Vector3d direction = Eigen::Vector3d(0.0, 0.0, 1.0);
-  /// Speed of the hand while pushing, m/s.
+  /// Speed at which the arm's force has dropped to zero (unloaded speed of
+  /// the push), m/s.
   double speed_m_per_s = 0.2;
-  /// The push stops advancing when the housing has moved this far, m, or
-  /// when the contact force reaches force_limit_n, whichever comes first.
+  /// The push holds when the housing has moved this far, m.
   double max_displacement_m = 0.34;
+  /// Largest force the arm pushes with, N (the push is capped here).
   double force_limit_n = 60.0;
-  /// Hold at the stopping point, s, then release (the hand withdraws at
-  /// release_speed_m_per_s).
+  /// Hold at the stopping point, s, then release (the arm withdraws the
+  /// body part at release_speed_m_per_s).
   double hold_s = 0.5;
   double release_speed_m_per_s = 1.0;
+
+  /// The arm's force after `since_start_s` of pushing with the body part
+  /// moving at `speed_m_per_s` along the push, N, in [0, force_limit_n].
+  double ArmForce_n(double since_start_s, double body_speed_m_per_s) const;
 };
 
 class HumanHand;
@@ -138,8 +211,14 @@ class UnscrewingCell {
   void StartPush(const HandPush& push);
   /// True while the hand is pushing, holding or withdrawing.
   bool hand_active() const;
-  /// Hand phase: 0 idle, 1 pushing, 2 holding, 3 releasing, 4 done.
-  int hand_phase() const;
+  /// Hand phase (the trace column hand_phase holds its number).
+  HandPhase hand_phase() const;
+  /// Force of the person's arm on the body part during the last physics
+  /// step, N (≤ the push's force_limit_n), and the body part's position and
+  /// velocity along the push (m, m/s) after it.
+  double hand_arm_force_n() const;
+  double hand_body_position_m() const;
+  double hand_body_velocity_m_per_s() const;
 
  private:
   World& world_;
