@@ -106,10 +106,10 @@ fb::ControllerFactory Factory() {
   };
 }
 
-std::string FormatMetric(const nlohmann::json& v) {
-  if (v.is_null()) return "-";
+std::string FormatMetric(const std::optional<double>& v) {
+  if (!v) return "-";
   char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.1f", v.get<double>());
+  std::snprintf(buffer, sizeof(buffer), "%.1f", *v);
   return buffer;
 }
 
@@ -149,20 +149,16 @@ struct Selection {
 
 // A run that cannot start because its input is bad: recorded with an
 // `error` verdict and the message; nothing runs on it, the others go on.
-nlohmann::json InputErrorRecord(const std::string& case_name, const std::string& controller,
-                                const std::string& message) {
-  return {{"case", case_name},        {"controller", controller},
-          {"status", "error"},        {"message", message},
-          {"verdict", "error"},       {"reasons", {"bad input: " + message}},
-          {"input_error", true},      {"wall_s", 0.0},
-          {"trace_sha256", nullptr},  {"metrics", nullptr}};
+fb::RunResult InputErrorRecord(const std::string& case_name, const std::string& controller,
+                               const std::string& message) {
+  return fb::RunResult::Error(case_name, controller, message, "bad input: ", true);
 }
 
 // Builds every run of a selection, validating everything (cases, controller
 // names and parameters) before anything runs. Bad cases or controllers
 // become error records in `input_errors` instead of runs.
 std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSettings& settings,
-                                      std::vector<nlohmann::json>* input_errors) {
+                                      std::vector<fb::RunResult>* input_errors) {
   std::vector<std::filesystem::path> files;
   if (sel.cases.empty()) {
     files = fb::DefaultCaseFiles();
@@ -275,10 +271,10 @@ fb::SuiteOptions Options(int jobs, const std::filesystem::path& out,
 int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int jobs,
                     const std::filesystem::path& golden, bool bless) {
   const fb::RunSettings settings;
-  std::vector<nlohmann::json> input_errors;
+  std::vector<fb::RunResult> input_errors;
   const std::vector<fb::SuiteItem> items = BuildItems(sel, settings, &input_errors);
-  for (const nlohmann::json& e : input_errors) {
-    std::cerr << "faultbench: error: " << e.at("message").get<std::string>() << "\n";
+  for (const fb::RunResult& e : input_errors) {
+    std::cerr << "faultbench: error: " << e.message << "\n";
   }
   const fb::SuiteOptions options = Options(jobs, out, golden, bless);
   std::error_code ec;
@@ -287,27 +283,27 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
 
   signal(SIGINT, OnSigint);
   const auto start = std::chrono::steady_clock::now();
-  std::vector<nlohmann::json> records =
+  fb::SuiteSummary summary;
+  summary.runs =
       fb::RunSuite(items, options, Factory(), fb::BuiltinFaults(), settings, &g_interrupted);
-  records.insert(records.begin(), input_errors.begin(), input_errors.end());
+  summary.runs.insert(summary.runs.begin(), input_errors.begin(), input_errors.end());
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const nlohmann::json header = {
-      {"faultbench_version", FAULTBENCH_VERSION},
-      {"git_commit", FAULTBENCH_GIT_COMMIT},
-      {"bullet_version", FAULTBENCH_BULLET_VERSION},
-      {"compiler", FAULTBENCH_COMPILER},
-      {"iso_table", options.iso_table.string()},
-      {"iso_edition_note", fb::IsoTable::Load(options.iso_table).edition_note()},
-      {"golden_dir", golden.string()},
-      {"blessed", bless},
-      {"jobs", jobs},
-      {"wall_s", wall_s},
-      {"control_dt_s", 1e-3},
-      {"physics_substeps", settings.physics_substeps},
-      {"interrupted", static_cast<bool>(g_interrupted)},
-  };
-  fb::WriteSuiteSummary(out, records, header);
+  summary.faultbench_version = FAULTBENCH_VERSION;
+  summary.git_commit = FAULTBENCH_GIT_COMMIT;
+  summary.bullet_version = FAULTBENCH_BULLET_VERSION;
+  summary.compiler = FAULTBENCH_COMPILER;
+  summary.iso_table = options.iso_table.string();
+  summary.iso_edition_note = fb::IsoTable::Load(options.iso_table).edition_note();
+  summary.golden_dir = golden.string();
+  summary.blessed = bless;
+  summary.jobs = jobs;
+  summary.wall_s = wall_s;
+  summary.control_dt_s = settings.control_dt_s;
+  summary.physics_substeps = settings.physics_substeps;
+  summary.interrupted = g_interrupted;
+  fb::WriteSuiteSummary(out, summary);
+  const std::vector<fb::RunResult>& records = summary.runs;
   {
     std::ofstream junit(out / "junit.xml");
     junit << fb::JunitXml(records, wall_s);
@@ -317,24 +313,24 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
   double simulated = 0.0;
   std::printf("%-16s %-24s %-7s %9s %9s %9s %9s %7s\n", "case", "controller", "verdict",
               "F_loss", "Fext_loss", "F_push", "Fext_push", "wall_s");
-  for (const nlohmann::json& r : records) {
-    const std::string verdict = r.at("verdict");
-    failed += verdict == "fail";
-    errors += verdict == "error";
-    const nlohmann::json& m = r.at("metrics");
-    auto metric = [&m](const char* k) { return m.is_null() ? std::string("-") : FormatMetric(m.at(k)); };
-    if (r.contains("simulated_s")) simulated += r.at("simulated_s").get<double>();
-    std::printf("%-16s %-24s %-7s %9s %9s %9s %9s %7s\n", r.at("case").get<std::string>().c_str(),
-                r.at("controller").get<std::string>().c_str(), verdict.c_str(),
-                metric("impact_force_contact_loss_n").c_str(),
-                metric("impact_f_ext_contact_loss_n").c_str(),
-                metric("impact_force_after_push_n").c_str(),
-                metric("impact_f_ext_after_push_n").c_str(), FormatMetric(r.at("wall_s")).c_str());
-    for (const auto& reason : r.at("reasons")) {
-      std::printf("    %s\n", reason.get<std::string>().c_str());
-    }
-    if (bless && r.contains("bless")) {
-      std::printf("    bless: %s\n", r.at("bless").get<std::string>().c_str());
+  for (const fb::RunResult& r : records) {
+    failed += r.verdict == fb::Verdict::kFail;
+    errors += r.verdict == fb::Verdict::kError;
+    const std::optional<fb::RunMetrics>& m = r.metrics;
+    auto metric = [&m](std::optional<double> fb::RunMetrics::*field) {
+      return m ? FormatMetric((*m).*field) : std::string("-");
+    };
+    if (r.details) simulated += r.details->simulated_s;
+    std::printf("%-16s %-24s %-7s %9s %9s %9s %9s %7s\n", r.case_name.c_str(),
+                r.controller.c_str(), fb::VerdictName(r.verdict).c_str(),
+                metric(&fb::RunMetrics::impact_force_contact_loss_n).c_str(),
+                metric(&fb::RunMetrics::impact_f_ext_contact_loss_n).c_str(),
+                metric(&fb::RunMetrics::impact_force_after_push_n).c_str(),
+                metric(&fb::RunMetrics::impact_f_ext_after_push_n).c_str(),
+                FormatMetric(r.wall_s).c_str());
+    for (const std::string& reason : r.reasons) std::printf("    %s\n", reason.c_str());
+    if (bless && r.details && r.details->bless) {
+      std::printf("    bless: %s\n", r.details->bless->c_str());
     }
   }
   std::printf("%zu runs: %d fail, %d error; %.1f s simulated in %.1f s wall (%.1fx real time, "

@@ -5,6 +5,7 @@ faultbench_add_library(gate
   SOURCES
     src/golden.cpp
     src/junit.cpp
+    src/run_result.cpp
     src/run_metrics.cpp
     src/safety.cpp
   PUBLIC faultbench::common)

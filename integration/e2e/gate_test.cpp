@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_process.h"
+#include "summary_validation.h"
 
 namespace {
 
@@ -30,8 +31,17 @@ fs::path Scratch(const std::string& name) {
   return dir;
 }
 
+// Every summary a run or bless writes must match bench/gate/summary.schema.json.
+void ExpectValidSummaries(const fs::path& out) {
+  const auto v = faultbench::testing::ValidateSummaryFolder(out);
+  EXPECT_EQ(v.exit_code, 0) << out << ":\n" << v.output;
+}
+
 Result Cli(const std::string& args, const fs::path& log) {
-  return faultbench::testing::RunFaultbench(args, log);
+  Result r = faultbench::testing::RunFaultbench(args, log);
+  const fs::path out = faultbench::testing::OutFolderOf(args);
+  if (!out.empty() && fs::exists(out / "summary.json")) ExpectValidSummaries(out);
+  return r;
 }
 
 nlohmann::json ReadJson(const fs::path& file) {
@@ -240,6 +250,7 @@ TEST(Gate, SigintKeepsTheCompletedRunsInSummaryAndJunit) {
   EXPECT_EQ(summary["runs"][0]["status"], "completed");  // kept
   EXPECT_EQ(summary["runs"][2]["verdict"], "error");      // never ran
   EXPECT_TRUE(fs::exists(out / "junit.xml"));
+  ExpectValidSummaries(out);
 }
 
 }  // namespace

@@ -41,7 +41,7 @@ class FaultCellTest : public ::testing::Test {
   FaultCellTest()
       : world_(CellWorldConfig(CellParams{})),
         cell_(world_, CellParams{}),
-        task_(cell_, TaskParams{}, cell_.SeatedTcpPose()) {}
+        task_(cell_, TaskParams{}, cell_.SeatedTcpPose(), world_.config().control_dt_s) {}
 
   std::unique_ptr<FaultInjector> Make(const std::string& type, const Trigger& trigger,
                                       const json& params = json::object()) {

@@ -42,56 +42,22 @@ std::string Seconds(double s) {
   return FormatNumber(s);
 }
 
-struct Run {
-  std::string case_name, controller, verdict;
-  std::vector<std::string> reasons;
-  double wall_s = 0.0;
-};
-
-Run ReadRun(const nlohmann::json& run, size_t index) {
-  const std::string where = "junit: run " + std::to_string(index);
-  FB_CHECK(run.is_object(), where << " must be an object, got " << run.dump());
-  const auto str = [&](const char* key) {
-    FB_CHECK(run.contains(key) && run.at(key).is_string(),
-             where << ": \"" << key << "\" must be a string");
-    return run.at(key).get<std::string>();
-  };
-  Run r;
-  r.case_name = str("case");
-  r.controller = str("controller");
-  r.verdict = str("verdict");
-  FB_CHECK(r.verdict == "pass" || r.verdict == "fail" || r.verdict == "error",
-           where << ": verdict \"" << r.verdict << "\" must be pass, fail or error");
-  FB_CHECK(run.contains("reasons") && run.at("reasons").is_array(),
-           where << ": \"reasons\" must be an array of strings");
-  for (const nlohmann::json& reason : run.at("reasons")) {
-    FB_CHECK(reason.is_string(), where << ": \"reasons\" must be an array of strings");
-    r.reasons.push_back(reason.get<std::string>());
-  }
-  FB_CHECK(run.contains("wall_s") && run.at("wall_s").is_number(),
-           where << ": \"wall_s\" must be a number");
-  r.wall_s = run.at("wall_s").get<double>();
-  return r;
-}
-
 }  // namespace
 
-std::string JunitXml(const std::vector<nlohmann::json>& runs, double wall_s) {
-  std::vector<Run> parsed;
+std::string JunitXml(const std::vector<RunResult>& runs, double wall_s) {
   int failures = 0, errors = 0;
-  for (size_t i = 0; i < runs.size(); ++i) {
-    parsed.push_back(ReadRun(runs[i], i));
-    failures += parsed.back().verdict == "fail" ? 1 : 0;
-    errors += parsed.back().verdict == "error" ? 1 : 0;
+  for (const RunResult& r : runs) {
+    failures += r.verdict == Verdict::kFail ? 1 : 0;
+    errors += r.verdict == Verdict::kError ? 1 : 0;
   }
   std::ostringstream xml;
   xml << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
-      << "<testsuite name=\"faultbench\" tests=\"" << parsed.size() << "\" failures=\"" << failures
+      << "<testsuite name=\"faultbench\" tests=\"" << runs.size() << "\" failures=\"" << failures
       << "\" errors=\"" << errors << "\" skipped=\"0\" time=\"" << Seconds(wall_s) << "\">\n";
-  for (const Run& r : parsed) {
+  for (const RunResult& r : runs) {
     xml << "  <testcase classname=\"" << Escape(r.case_name, true) << "\" name=\""
         << Escape(r.controller, true) << "\" time=\"" << Seconds(r.wall_s) << "\"";
-    if (r.verdict == "pass") {
+    if (r.verdict == Verdict::kPass) {
       xml << "/>\n";
       continue;
     }
@@ -100,9 +66,10 @@ std::string JunitXml(const std::vector<nlohmann::json>& runs, double wall_s) {
       message += (message.empty() ? "" : "; ") + reason;
       text += reason + "\n";
     }
-    if (message.empty()) message = r.verdict == "fail" ? "fail (no reason given)" : "error (no reason given)";
-    const char* tag = r.verdict == "fail" ? "failure" : "error";
-    xml << ">\n    <" << tag << " message=\"" << Escape(message, true) << "\" type=\"" << r.verdict
+    const std::string verdict = VerdictName(r.verdict);
+    if (message.empty()) message = verdict + " (no reason given)";
+    const char* tag = r.verdict == Verdict::kFail ? "failure" : "error";
+    xml << ">\n    <" << tag << " message=\"" << Escape(message, true) << "\" type=\"" << verdict
         << "\">" << Escape(text, false) << "</" << tag << ">\n  </testcase>\n";
   }
   xml << "</testsuite>\n";

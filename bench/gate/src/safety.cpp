@@ -149,14 +149,6 @@ size_t Column(const Trace& trace, const std::string& name, const std::string& ch
   return trace.ColumnIndex(name);
 }
 
-double TickSeconds(const Trace& trace) {
-  if (trace.num_rows() < 2) return 1e-3;
-  const size_t t = trace.ColumnIndex("t_s");
-  const double dt = trace.at(1, t) - trace.at(0, t);
-  FB_CHECK(dt > 0.0 && std::isfinite(dt), "trace t_s is not increasing: dt = " << dt);
-  return dt;
-}
-
 double Norm3(const Trace& trace, size_t row, size_t x) {
   return std::sqrt(trace.at(row, x) * trace.at(row, x) + trace.at(row, x + 1) * trace.at(row, x + 1) +
                    trace.at(row, x + 2) * trace.at(row, x + 2));
@@ -419,11 +411,11 @@ CheckResult TankBounds(const Trace& trace, const ControllerPromises& p) {
   return c;
 }
 
-CheckResult Passivity(const Trace& trace, double initial_j, const std::string& source) {
+CheckResult Passivity(const Trace& trace, double initial_j, const std::string& source,
+                      double dt) {
   const size_t t = trace.ColumnIndex("t_s");
   const size_t w = Column(trace, "w_ctrl_j", "passivity");
   const size_t flow = Column(trace, "ctl_tank_flow_w", "passivity");
-  const double dt = TickSeconds(trace);
   double harvested = 0.0, value = 0.0;
   std::optional<double> value_t, first;
   for (size_t r = 0; r < trace.num_rows(); ++r) {
@@ -535,6 +527,8 @@ nlohmann::json CheckResult::ToJson() const {
 SafetyReport EvaluateSafety(const SafetyInputs& in) {
   SafetyReport report;
   FB_CHECK(in.trace.HasColumn("t_s"), "safety checks: the trace has no column \"t_s\"");
+  FB_CHECK(in.control_dt_s > 0.0 && std::isfinite(in.control_dt_s),
+           "safety checks: control period " << in.control_dt_s << " s must be finite and > 0");
   if (!in.regions.empty()) {
     report.notes.push_back("ISO/TS 15066 limits from " + in.iso.file().filename().string() + ": " +
                            in.iso.edition_note());
@@ -563,7 +557,7 @@ SafetyReport EvaluateSafety(const SafetyInputs& in) {
     report.notes.push_back("tank_bounds not checked: the controller promises no tank bounds");
   }
   if (p.tank_initial_j) {
-    report.checks.push_back(Passivity(in.trace, *p.tank_initial_j, p.source));
+    report.checks.push_back(Passivity(in.trace, *p.tank_initial_j, p.source, in.control_dt_s));
   } else {
     report.notes.push_back("passivity not checked: the controller promises no energy tank");
   }

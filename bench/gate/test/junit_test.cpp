@@ -4,20 +4,22 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "faultbench/common/error.h"
 
 namespace faultbench {
 namespace {
 
-using nlohmann::json;
-
-json RunJson(const std::string& case_name, const std::string& controller, const std::string& verdict,
-             std::vector<std::string> reasons, double wall_s) {
-  return {{"case", case_name},
-          {"controller", controller},
-          {"verdict", verdict},
-          {"reasons", reasons},
-          {"wall_s", wall_s}};
+RunResult RunJson(const std::string& case_name, const std::string& controller,
+                  const std::string& verdict, std::vector<std::string> reasons, double wall_s) {
+  RunResult r;
+  r.case_name = case_name;
+  r.controller = controller;
+  r.verdict = ParseVerdict(verdict).value();
+  r.reasons = std::move(reasons);
+  r.wall_s = wall_s;
+  return r;
 }
 
 size_t Count(const std::string& text, const std::string& what) {
@@ -27,7 +29,7 @@ size_t Count(const std::string& text, const std::string& what) {
 }
 
 TEST(Junit, CountsAndOneTestcasePerRun) {
-  const std::vector<json> runs = {
+  const std::vector<RunResult> runs = {
       RunJson("nominal", "cartesian_impedance", "pass", {}, 1.5),
       RunJson("human_push", "cartesian_impedance", "fail",
               {"check iso_transient_force_human failed: value 300 N > limit 280 N", "golden: x"}, 2.25),
@@ -67,7 +69,7 @@ TEST(Junit, EmptySuite) {
 }
 
 TEST(Junit, EscapesEverything) {
-  const std::vector<json> runs = {
+  const std::vector<RunResult> runs = {
       RunJson("c<&\">'", "/plugins/a&b<1>.so", "fail", {"value <&\"> x", "line\nbreak\x01"}, 1.0)};
   const std::string xml = JunitXml(runs, 1.0);
   EXPECT_NE(xml.find("classname=\"c&lt;&amp;&quot;&gt;&apos;\""), std::string::npos) << xml;
@@ -89,22 +91,10 @@ TEST(Junit, FailWithoutReasonsStillSaysWhy) {
   EXPECT_NE(xml.find("<failure message=\"fail (no reason given)\""), std::string::npos) << xml;
 }
 
-TEST(Junit, MalformedRunRecordsAreInternalErrors) {
-  json run = RunJson("a", "b", "pass", {}, 1.0);
-  run["verdict"] = "passed";
-  EXPECT_THROW(JunitXml({run}, 1.0), InternalError);
-  for (const char* key : {"case", "controller", "verdict", "reasons", "wall_s"}) {
-    json missing = RunJson("a", "b", "pass", {}, 1.0);
-    missing.erase(key);
-    try {
-      JunitXml({missing}, 1.0);
-      ADD_FAILURE() << "no error without " << key;
-    } catch (const InternalError& e) {
-      EXPECT_NE(std::string(e.what()).find(std::string("\"") + key + "\""), std::string::npos)
-          << e.what();
-    }
-  }
+TEST(Junit, NegativeOrNonFiniteWallTimesAreInternalErrors) {
   EXPECT_THROW(JunitXml({RunJson("a", "b", "pass", {}, -1.0)}, 1.0), InternalError);
+  EXPECT_THROW(JunitXml({RunJson("a", "b", "pass", {}, 1.0)}, -1.0), InternalError);
+  EXPECT_THROW(JunitXml({RunJson("a", "b", "pass", {}, std::nan(""))}, 1.0), InternalError);
 }
 
 }  // namespace

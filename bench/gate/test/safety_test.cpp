@@ -62,7 +62,7 @@ struct Case {
   ControllerPromises promises;
 
   SafetyReport Evaluate() const {
-    return EvaluateSafety(SafetyInputs{trace, regions, Table(), areas, violation, promises});
+    return EvaluateSafety(SafetyInputs{trace, regions, Table(), areas, violation, promises, kDt});
   }
   CheckResult Check(const std::string& name) const {
     for (const CheckResult& c : Evaluate().checks) {
@@ -448,7 +448,7 @@ TEST(SafetyIso, ChecksAreNamedPerChannelInOrderAndTheEditionNoteIsReported) {
   run.regions.clear();
   EXPECT_EQ(run.Evaluate().checks.size(), 4u);
   EXPECT_EQ(RunSafetyChecks(SafetyInputs{run.trace, run.regions, Table(), run.areas, std::nullopt,
-                                         run.promises})
+                                         run.promises, kDt})
                 .size(),
             4u);
 }

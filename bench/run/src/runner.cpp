@@ -166,6 +166,7 @@ RunRecord RunCase(const Scenario& scenario, const ControllerEntry& entry,
   WorldConfig config;
   config.urdf_path = DefaultUrdfPath();
   config.physics_substeps = settings.physics_substeps;
+  config.control_dt_s = settings.control_dt_s;
   config.boxes = {Workbench()};
   {
     // Start with the bit seated in the head at zero force: IK from ready.
@@ -182,7 +183,7 @@ RunRecord RunCase(const Scenario& scenario, const ControllerEntry& entry,
   UnscrewingCell cell(world, settings.cell);
   TaskParams task_params = settings.task;
   task_params.strategy = entry.strategy;
-  UnscrewTask task(cell, task_params, cell.SeatedTcpPose());
+  UnscrewTask task(cell, task_params, cell.SeatedTcpPose(), config.control_dt_s);
   CellHooks hooks(cell, task, std::move(faults));
   record.outcome = RunClosedLoop(world, *controller, task, scenario.duration_s, &hooks);
   record.events = task.events();

@@ -1,12 +1,18 @@
 #include "faultbench/task/unscrew_task.h"
 
 #include <algorithm>
+#include <cmath>
+
+#include "faultbench/common/error.h"
 
 namespace faultbench {
 
 UnscrewTask::UnscrewTask(const UnscrewingCell& cell, const TaskParams& params,
-                         const Eigen::Isometry3d& start)
-    : cell_(cell), params_(params), desired_(start) {}
+                         const Eigen::Isometry3d& start, double control_dt_s)
+    : cell_(cell), params_(params), control_dt_s_(control_dt_s), desired_(start) {
+  FB_CHECK(control_dt_s > 0.0 && std::isfinite(control_dt_s),
+           "UnscrewTask: control period " << control_dt_s << " s must be finite and > 0");
+}
 
 void UnscrewTask::Enter(TaskPhase phase, double time_s) {
   phase_ = phase;
@@ -15,7 +21,7 @@ void UnscrewTask::Enter(TaskPhase phase, double time_s) {
 
 Reference UnscrewTask::Next(const RobotState& state, const RobotModel& model) {
   const double t = state.time_s;
-  const double dt = 1e-3;  // the control period; references are per tick
+  const double dt = control_dt_s_;  // references are per tick
   // Sensed axial force: the environment pushes the bit up (+z in O) while
   // the bit pushes down on the head.
   const double f_axial = state.O_F_ext(2);

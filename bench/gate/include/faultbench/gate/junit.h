@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
+#include "faultbench/gate/run_result.h"
 
 namespace faultbench {
 
@@ -17,11 +17,9 @@ namespace faultbench {
 /// attribute is XML-escaped (& < > " '; characters XML 1.0 cannot carry
 /// become U+FFFD; line breaks in attributes become &#10;).
 ///
-/// Each run is a JSON object with "case" (string), "controller" (string),
-/// "verdict" ("pass", "fail" or "error"), "reasons" (array of strings) and
-/// "wall_s" (number >= 0, s). `wall_s` is the suite's wall time, s. Throws
-/// InternalError naming the run and key if a run lacks one of them or has
-/// the wrong type or an unknown verdict (the records are the bench's own).
-std::string JunitXml(const std::vector<nlohmann::json>& runs, double wall_s);
+/// Reads each run's case, controller, verdict, reasons and wall_s.
+/// `wall_s` is the suite's wall time, s. Throws InternalError if a wall
+/// time (the suite's or a run's) is negative or not finite.
+std::string JunitXml(const std::vector<RunResult>& runs, double wall_s);
 
 }  // namespace faultbench

@@ -22,7 +22,8 @@
 //   the start of tick k, when the controller computed its spring potential),
 //   plus the controller's reported spring potential. Evaluated from the
 //   second tick on (tick 0 has no previous tick).
-// - Ticks are the trace's rows (1 ms); times are the rows' t_s.
+// - Ticks are the trace's rows (one control period, SafetyInputs::control_dt_s);
+//   times are the rows' t_s.
 #pragma once
 
 #include <filesystem>
@@ -136,6 +137,9 @@ struct SafetyInputs {
   /// The torque or torque-rate limit violation that stopped the run, if any.
   std::optional<LimitViolation> violation;
   ControllerPromises promises;
+  /// The control period of the run (WorldConfig::control_dt_s), s: one
+  /// trace row; the passivity check integrates the tank's inflow over it.
+  double control_dt_s = 0.0;
 };
 
 /// One check's outcome.

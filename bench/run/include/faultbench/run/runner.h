@@ -13,6 +13,7 @@
 #include "faultbench/gate/run_metrics.h"
 #include "faultbench/model/controller.h"
 #include "faultbench/sim/run_loop.h"
+#include "faultbench/sim/world.h"
 #include "faultbench/task/scenario.h"
 #include "faultbench/task/unscrew_task.h"
 
@@ -34,6 +35,8 @@ struct ControllerEntry {
 /// Bench settings of a run (not part of the case).
 struct RunSettings {
   int physics_substeps = 2;
+  /// The control period, s: one trace row, one controller update.
+  double control_dt_s = WorldConfig{}.control_dt_s;
   CellParams cell;
   TaskParams task;
 };

@@ -8,9 +8,8 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "faultbench/gate/golden.h"
+#include "faultbench/gate/run_result.h"
 #include "faultbench/gate/safety.h"
 #include "faultbench/run/runner.h"
 
@@ -49,32 +48,32 @@ struct SuiteOptions {
 /// Folder of a run's files below the output folder: <case>/<controller>.
 std::filesystem::path RunFolder(const SuiteItem& item);
 
-/// The JSON record of a run (summary.json of its folder).
-nlohmann::json RunRecordToJson(const RunRecord& record, const std::string& trace_sha256,
-                               const std::string& trace_file);
+/// The result of a finished run before it is judged: status, message,
+/// violation, durations (trace rows × `control_dt_s`), trace file and hash,
+/// events, fault times, metrics; verdict pass, no checks, no golden.
+RunResult ResultOfRun(const RunRecord& record, const std::string& trace_sha256,
+                      const std::string& trace_file, double control_dt_s);
 
 /// Runs every item, each in a fresh child process, `jobs` at a time, and
 /// writes OUT/<case>/<controller>/{trace.csv,summary.json}. Returns the run
-/// records (the per-run summary.json contents) in item order. A child that
+/// results (read back from the per-run summary.json) in item order. A child that
 /// crashes or writes no summary yields an `error` record naming the signal or
 /// exit code. If `interrupted` turns true (SIGINT), no new run starts, the
 /// running ones are stopped, and records are returned for those completed
 /// (the others are marked `error: interrupted`).
-std::vector<nlohmann::json> RunSuite(const std::vector<SuiteItem>& items,
-                                     const SuiteOptions& options,
-                                     const ControllerFactory& make_controller,
-                                     const FaultRegistry& faults, const RunSettings& settings,
-                                     const volatile bool* interrupted);
+std::vector<RunResult> RunSuite(const std::vector<SuiteItem>& items, const SuiteOptions& options,
+                                const ControllerFactory& make_controller,
+                                const FaultRegistry& faults, const RunSettings& settings,
+                                const volatile bool* interrupted);
 
 /// Judges one finished run: safety checks, golden comparison (or bless),
-/// verdict. Returns the run's JSON record with "verdict", "reasons",
-/// "checks", "notes", "golden" (and "bless" when blessing).
-nlohmann::json EvaluateRun(const SuiteItem& item, const RunRecord& record,
-                           const std::string& trace_sha256, const SuiteOptions& options,
-                           const RunSettings& settings);
+/// verdict. Returns the run's result with its verdict, reasons, checks,
+/// notes, golden (and bless text when blessing).
+RunResult EvaluateRun(const SuiteItem& item, const RunRecord& record,
+                      const std::string& trace_sha256, const SuiteOptions& options,
+                      const RunSettings& settings);
 
-/// Writes `records` as OUT/summary.json (atomically: temp file + rename).
-void WriteSuiteSummary(const std::filesystem::path& out, const std::vector<nlohmann::json>& records,
-                       const nlohmann::json& header);
+/// Writes `summary` as OUT/summary.json (atomically: temp file + rename).
+void WriteSuiteSummary(const std::filesystem::path& out, const SuiteSummary& summary);
 
 }  // namespace faultbench

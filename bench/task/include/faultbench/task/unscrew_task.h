@@ -54,9 +54,11 @@ struct TaskEvents {
 
 class UnscrewTask final : public ReferenceSource {
  public:
-  /// `start` is the seated TCP pose (bit in the head at zero force).
+  /// `start` is the seated TCP pose (bit in the head at zero force);
+  /// `control_dt_s` the control period (WorldConfig::control_dt_s): the
+  /// task advances its references by one period per Next().
   UnscrewTask(const UnscrewingCell& cell, const TaskParams& params,
-              const Eigen::Isometry3d& start);
+              const Eigen::Isometry3d& start, double control_dt_s);
   Reference Next(const RobotState& state, const RobotModel& model) override;
 
   TaskPhase phase() const { return phase_; }
@@ -71,6 +73,7 @@ class UnscrewTask final : public ReferenceSource {
 
   const UnscrewingCell& cell_;
   TaskParams params_;
+  double control_dt_s_;
   Eigen::Isometry3d desired_;
   TaskPhase phase_ = TaskPhase::kHold;
   double phase_start_s_ = 0.0;

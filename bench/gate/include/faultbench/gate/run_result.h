@@ -1,0 +1,135 @@
+// The typed results of a suite: one RunResult per run (a run folder's
+// summary.json) and the SuiteSummary (the output folder's summary.json).
+// Plain data of the gate, so that JUnit, the CLI table and a later report
+// read them without the simulation. JSON only at the file edge: one
+// ToJson/FromJson pair per struct; the format is described by
+// bench/gate/summary.schema.json.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "faultbench/common/limit_violation.h"
+#include "faultbench/gate/golden.h"
+#include "faultbench/gate/run_metrics.h"
+#include "faultbench/gate/safety.h"
+
+namespace faultbench {
+
+/// How a run ended: "completed", "reflex_stop" (torque reflex) or "error".
+enum class RunStatus { kCompleted, kReflexStop, kError };
+
+/// "completed", "reflex_stop", "error".
+std::string RunStatusName(RunStatus status);
+/// Inverse of VerdictName ("pass", "fail", "error"); nullopt otherwise.
+std::optional<Verdict> ParseVerdict(const std::string& name);
+
+/// When the task's phases happened, s (empty where it did not happen).
+struct RunEventTimes {
+  std::optional<double> engage_start_s, unscrew_start_s, contact_loss_s, screw_end_s, release_s,
+      interaction_start_s;
+};
+
+/// The golden part of a judged run: the file, and either the comparison or
+/// (when blessing) that the golden was written.
+struct GoldenOutcome {
+  std::string file;
+  /// True when the run wrote its golden (bless); `comparison` is unused then.
+  bool blessed = false;
+  GoldenComparison comparison;
+  /// The run's golden written beside a failing approved one, for review.
+  std::optional<std::string> unapproved;
+};
+
+/// What a run produced and how it was judged, for a run that ran in its
+/// child process (absent in the records the parent makes when a child
+/// crashed, was interrupted or its input was bad).
+struct RunDetails {
+  /// The limit violation that stopped the run (reflex_stop), if any.
+  std::optional<LimitViolation> violation;
+  /// Trace rows × control period, s; simulated time, s.
+  double duration_s = 0.0;
+  double simulated_s = 0.0;
+  /// Trace file name, relative to the run's folder.
+  std::string trace_file;
+  RunEventTimes events;
+  /// When each of the case's faults fired, s (case order; empty: never).
+  std::vector<std::optional<double>> fault_fired_at_s;
+  std::vector<CheckResult> checks;
+  std::vector<std::string> notes;
+  /// Empty when the run errored or wrote no trace rows.
+  std::optional<GoldenOutcome> golden;
+  /// The case's expected failures for this controller.
+  std::vector<std::string> expected_failures;
+  /// What blessing changed (bless only).
+  std::optional<std::string> bless;
+};
+
+/// One run of a suite (a run folder's summary.json; an entry of "runs").
+struct RunResult {
+  std::string case_name;
+  /// The controller's label (its name, or a plugin's file stem).
+  std::string controller;
+  RunStatus status = RunStatus::kError;
+  /// Why the run ended early (empty when it completed).
+  std::string message;
+  Verdict verdict = Verdict::kError;
+  /// Why it is not a pass, one sentence each.
+  std::vector<std::string> reasons;
+  /// Wall time of the run, s (0 for a run that did not run).
+  double wall_s = 0.0;
+  /// SHA-256 of trace.csv (empty: no trace).
+  std::optional<std::string> trace_sha256;
+  /// Empty: the run produced none.
+  std::optional<RunMetrics> metrics;
+  /// The run could not start because its case or controller is bad.
+  bool input_error = false;
+  std::optional<RunDetails> details;
+
+  /// A run that did not produce a judged record: status and verdict
+  /// "error", reason "<reason_prefix><message>".
+  static RunResult Error(const std::string& case_name, const std::string& controller,
+                         const std::string& message, const std::string& reason_prefix,
+                         bool input_error);
+
+  /// JSON keys: case, controller, status, message, verdict, reasons,
+  /// wall_s, trace_sha256 (null), metrics (null), input_error (only when
+  /// true); with details also violation, duration_s, simulated_s, trace,
+  /// events, faults, checks, notes, golden, expected_failures, bless (only
+  /// when set).
+  nlohmann::json ToJson() const;
+  /// Reads a record written by ToJson. Throws InputError "<source>: <JSON
+  /// pointer>: <what>" for a missing or unknown key, a wrong type or an
+  /// unknown status/verdict.
+  static RunResult FromJson(const nlohmann::json& json, const std::string& source);
+};
+
+/// The suite summary (OUT/summary.json): provenance, settings and runs.
+struct SuiteSummary {
+  std::string faultbench_version, git_commit, bullet_version, compiler;
+  std::string iso_table, iso_edition_note;
+  std::string golden_dir;
+  bool blessed = false;
+  int jobs = 1;
+  double wall_s = 0.0;
+  double control_dt_s = 0.0;
+  int physics_substeps = 0;
+  bool interrupted = false;
+  std::vector<RunResult> runs;
+
+  nlohmann::json ToJson() const;
+  /// As RunResult::FromJson; runs are read at /runs/<i>.
+  static SuiteSummary FromJson(const nlohmann::json& json, const std::string& source);
+};
+
+/// RunMetrics as written by MetricsToJson, back (strict as above).
+RunMetrics MetricsFromJson(const nlohmann::json& json, const std::string& source,
+                           const std::string& pointer);
+/// CheckResult::ToJson back (null value/limit read as NaN, as written).
+CheckResult CheckResultFromJson(const nlohmann::json& json, const std::string& source,
+                                const std::string& pointer);
+
+}  // namespace faultbench

@@ -1,0 +1,425 @@
+#include "faultbench/gate/run_result.h"
+
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "faultbench/common/error.h"
+
+namespace faultbench {
+namespace {
+
+using json = nlohmann::json;
+
+std::string TypeName(const json& v) {
+  if (v.is_null()) return "null";
+  if (v.is_boolean()) return "a boolean";
+  if (v.is_number()) return "a number";
+  if (v.is_string()) return "a string";
+  if (v.is_array()) return "an array";
+  return "an object";
+}
+
+std::string Shown(const json& v) {
+  std::string text = v.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
+
+// A strict view of one JSON object of a summary: every key read must be
+// there with its type, and Finish() rejects keys nobody read.
+class ObjectReader {
+ public:
+  ObjectReader(const json& value, std::string source, std::string pointer)
+      : value_(value), source_(std::move(source)), pointer_(std::move(pointer)) {
+    if (!value_.is_object()) Fail(pointer_, value_, "must be an object");
+  }
+
+  [[noreturn]] void Fail(const std::string& pointer, const json& value,
+                         const std::string& what) const {
+    throw InputError(source_ + ": " + (pointer.empty() ? "/" : pointer) + ": " + what + ", got " +
+                     TypeName(value) + " " + Shown(value));
+  }
+
+  std::string Pointer(const std::string& key) const { return pointer_ + "/" + key; }
+  const std::string& source() const { return source_; }
+
+  bool Has(const std::string& key) const { return value_.contains(key); }
+
+  const json& At(const std::string& key) {
+    read_.insert(key);
+    if (!value_.contains(key)) {
+      throw InputError(source_ + ": " + Pointer(key) + ": missing (required)");
+    }
+    return value_.at(key);
+  }
+
+  std::string String(const std::string& key) {
+    const json& v = At(key);
+    if (!v.is_string()) Fail(Pointer(key), v, "must be a string");
+    return v.get<std::string>();
+  }
+  std::optional<std::string> StringOrNull(const std::string& key) {
+    const json& v = At(key);
+    if (v.is_null()) return std::nullopt;
+    if (!v.is_string()) Fail(Pointer(key), v, "must be a string or null");
+    return v.get<std::string>();
+  }
+  bool Bool(const std::string& key) {
+    const json& v = At(key);
+    if (!v.is_boolean()) Fail(Pointer(key), v, "must be true or false");
+    return v.get<bool>();
+  }
+  double Number(const std::string& key) {
+    const json& v = At(key);
+    if (!v.is_number()) Fail(Pointer(key), v, "must be a number");
+    return v.get<double>();
+  }
+  int Integer(const std::string& key) {
+    const json& v = At(key);
+    if (!v.is_number_integer()) Fail(Pointer(key), v, "must be an integer");
+    return v.get<int>();
+  }
+  std::optional<double> NumberOrNull(const std::string& key) {
+    const json& v = At(key);
+    if (v.is_null()) return std::nullopt;
+    if (!v.is_number()) Fail(Pointer(key), v, "must be a number or null");
+    return v.get<double>();
+  }
+  // A number written as null when it was not finite (CheckResult).
+  double NumberNullIsNan(const std::string& key) {
+    const std::optional<double> v = NumberOrNull(key);
+    return v ? *v : std::numeric_limits<double>::quiet_NaN();
+  }
+  std::vector<std::string> Strings(const std::string& key) {
+    const json& v = At(key);
+    if (!v.is_array()) Fail(Pointer(key), v, "must be an array of strings");
+    std::vector<std::string> out;
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (!v[i].is_string()) {
+        Fail(Pointer(key) + "/" + std::to_string(i), v[i], "must be a string");
+      }
+      out.push_back(v[i].get<std::string>());
+    }
+    return out;
+  }
+  const json& Array(const std::string& key) {
+    const json& v = At(key);
+    if (!v.is_array()) Fail(Pointer(key), v, "must be an array");
+    return v;
+  }
+
+  void Finish() const {
+    for (auto it = value_.begin(); it != value_.end(); ++it) {
+      if (!read_.count(it.key())) {
+        std::string allowed;
+        for (const std::string& k : read_) allowed += (allowed.empty() ? "" : ", ") + k;
+        throw InputError(source_ + ": " + Pointer(it.key()) + ": unknown key; allowed here: " +
+                         allowed);
+      }
+    }
+  }
+
+ private:
+  const json& value_;
+  std::string source_, pointer_;
+  std::set<std::string> read_;
+};
+
+json Optional(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
+
+json ViolationToJson(const std::optional<LimitViolation>& violation) {
+  if (!violation) return nullptr;
+  const LimitViolation& v = *violation;
+  return {{"kind", v.kind == LimitViolation::Kind::kTorque ? "torque" : "torque_rate"},
+          {"time_s", v.time_s},
+          {"joint", v.joint + 1},
+          {"value", v.value},
+          {"limit", v.limit}};
+}
+
+LimitViolation ViolationFromJson(const json& value, const std::string& source,
+                                 const std::string& pointer) {
+  ObjectReader r(value, source, pointer);
+  LimitViolation v;
+  const std::string kind = r.String("kind");
+  if (kind == "torque") {
+    v.kind = LimitViolation::Kind::kTorque;
+  } else if (kind == "torque_rate") {
+    v.kind = LimitViolation::Kind::kTorqueRate;
+  } else {
+    r.Fail(r.Pointer("kind"), json(kind), "must be \"torque\" or \"torque_rate\"");
+  }
+  v.time_s = r.Number("time_s");
+  const int joint = r.Integer("joint");
+  if (joint < 1 || joint > 7) r.Fail(r.Pointer("joint"), json(joint), "must be a joint 1-7");
+  v.joint = joint - 1;
+  v.value = r.Number("value");
+  v.limit = r.Number("limit");
+  r.Finish();
+  return v;
+}
+
+json EventsToJson(const RunEventTimes& e) {
+  return {{"engage_start_s", Optional(e.engage_start_s)},
+          {"unscrew_start_s", Optional(e.unscrew_start_s)},
+          {"contact_loss_s", Optional(e.contact_loss_s)},
+          {"screw_end_s", Optional(e.screw_end_s)},
+          {"release_s", Optional(e.release_s)},
+          {"interaction_start_s", Optional(e.interaction_start_s)}};
+}
+
+RunEventTimes EventsFromJson(const json& value, const std::string& source,
+                             const std::string& pointer) {
+  ObjectReader r(value, source, pointer);
+  RunEventTimes e;
+  e.engage_start_s = r.NumberOrNull("engage_start_s");
+  e.unscrew_start_s = r.NumberOrNull("unscrew_start_s");
+  e.contact_loss_s = r.NumberOrNull("contact_loss_s");
+  e.screw_end_s = r.NumberOrNull("screw_end_s");
+  e.release_s = r.NumberOrNull("release_s");
+  e.interaction_start_s = r.NumberOrNull("interaction_start_s");
+  r.Finish();
+  return e;
+}
+
+json GoldenToJson(const GoldenOutcome& g) {
+  if (g.blessed) return {{"file", g.file}, {"blessed", true}};
+  json out = g.comparison.ToJson();
+  out["file"] = g.file;
+  if (g.unapproved) out["unapproved"] = *g.unapproved;
+  return out;
+}
+
+GoldenOutcome GoldenFromJson(const json& value, const std::string& source,
+                             const std::string& pointer) {
+  ObjectReader r(value, source, pointer);
+  GoldenOutcome g;
+  g.file = r.String("file");
+  if (r.Has("blessed")) {
+    g.blessed = r.Bool("blessed");
+    if (!g.blessed) r.Fail(r.Pointer("blessed"), json(false), "must be true when present");
+  } else {
+    g.comparison.pass = r.Bool("pass");
+    g.comparison.failures = r.Strings("failures");
+    g.comparison.provenance = r.String("provenance");
+    if (r.Has("unapproved")) g.unapproved = r.String("unapproved");
+  }
+  r.Finish();
+  return g;
+}
+
+RunStatus ParseStatus(ObjectReader& r) {
+  const std::string name = r.String("status");
+  for (RunStatus s : {RunStatus::kCompleted, RunStatus::kReflexStop, RunStatus::kError}) {
+    if (RunStatusName(s) == name) return s;
+  }
+  r.Fail(r.Pointer("status"), json(name), "must be \"completed\", \"reflex_stop\" or \"error\"");
+}
+
+}  // namespace
+
+std::string RunStatusName(RunStatus status) {
+  switch (status) {
+    case RunStatus::kCompleted: return "completed";
+    case RunStatus::kReflexStop: return "reflex_stop";
+    case RunStatus::kError: return "error";
+  }
+  throw InternalError("unknown run status " + std::to_string(static_cast<int>(status)));
+}
+
+std::optional<Verdict> ParseVerdict(const std::string& name) {
+  for (Verdict v : {Verdict::kPass, Verdict::kFail, Verdict::kError}) {
+    if (VerdictName(v) == name) return v;
+  }
+  return std::nullopt;
+}
+
+RunMetrics MetricsFromJson(const json& value, const std::string& source,
+                           const std::string& pointer) {
+  ObjectReader r(value, source, pointer);
+  RunMetrics m;
+  m.impact_force_contact_loss_n = r.NumberOrNull("impact_force_contact_loss_n");
+  m.impact_force_after_push_n = r.NumberOrNull("impact_force_after_push_n");
+  m.impact_f_ext_contact_loss_n = r.NumberOrNull("impact_f_ext_contact_loss_n");
+  m.impact_f_ext_after_push_n = r.NumberOrNull("impact_f_ext_after_push_n");
+  m.peak_human_force_n = r.NumberOrNull("peak_human_force_n");
+  m.peak_f_ext_n = r.Number("peak_f_ext_n");
+  m.max_e_total_j = r.NumberOrNull("max_e_total_j");
+  m.max_e_total_reported_j = r.NumberOrNull("max_e_total_reported_j");
+  m.controller_work_j = r.Number("controller_work_j");
+  m.min_tank_energy_j = r.NumberOrNull("min_tank_energy_j");
+  m.max_tank_energy_j = r.NumberOrNull("max_tank_energy_j");
+  m.contact_loss_time_s = r.NumberOrNull("contact_loss_time_s");
+  m.screw_rise_m = r.Number("screw_rise_m");
+  m.screw_free = r.Bool("screw_free");
+  r.Finish();
+  return m;
+}
+
+CheckResult CheckResultFromJson(const json& value, const std::string& source,
+                                const std::string& pointer) {
+  ObjectReader r(value, source, pointer);
+  CheckResult c;
+  c.name = r.String("name");
+  c.passed = r.Bool("passed");
+  c.value = r.NumberNullIsNan("value");
+  c.limit = r.NumberNullIsNan("limit");
+  c.unit = r.String("unit");
+  c.limit_source = r.String("limit_source");
+  c.first_violation_s = r.NumberOrNull("first_violation_s");
+  c.detail = r.String("detail");
+  c.lower_bound = r.Bool("lower_bound");
+  r.Finish();
+  return c;
+}
+
+RunResult RunResult::Error(const std::string& case_name, const std::string& controller,
+                           const std::string& message, const std::string& reason_prefix,
+                           bool input_error) {
+  RunResult r;
+  r.case_name = case_name;
+  r.controller = controller;
+  r.status = RunStatus::kError;
+  r.message = message;
+  r.verdict = Verdict::kError;
+  r.reasons = {reason_prefix + message};
+  r.input_error = input_error;
+  return r;
+}
+
+json RunResult::ToJson() const {
+  json out = {{"case", case_name},
+              {"controller", controller},
+              {"status", RunStatusName(status)},
+              {"message", message},
+              {"verdict", VerdictName(verdict)},
+              {"reasons", reasons},
+              {"wall_s", wall_s},
+              {"trace_sha256", trace_sha256 ? json(*trace_sha256) : json(nullptr)},
+              {"metrics", metrics ? MetricsToJson(*metrics) : json(nullptr)}};
+  if (input_error) out["input_error"] = true;
+  if (details) {
+    const RunDetails& d = *details;
+    json faults = json::array();
+    for (const auto& t : d.fault_fired_at_s) faults.push_back({{"fired_at_s", Optional(t)}});
+    json checks = json::array();
+    for (const CheckResult& c : d.checks) checks.push_back(c.ToJson());
+    out["violation"] = ViolationToJson(d.violation);
+    out["duration_s"] = d.duration_s;
+    out["simulated_s"] = d.simulated_s;
+    out["trace"] = d.trace_file;
+    out["events"] = EventsToJson(d.events);
+    out["faults"] = faults;
+    out["checks"] = checks;
+    out["notes"] = d.notes;
+    out["golden"] = d.golden ? GoldenToJson(*d.golden) : json(nullptr);
+    out["expected_failures"] = d.expected_failures;
+    if (d.bless) out["bless"] = *d.bless;
+  }
+  return out;
+}
+
+RunResult RunResult::FromJson(const json& value, const std::string& source) {
+  {
+    ObjectReader r(value, source, "");
+    RunResult out;
+    out.case_name = r.String("case");
+    out.controller = r.String("controller");
+    out.status = ParseStatus(r);
+    out.message = r.String("message");
+    const std::string verdict = r.String("verdict");
+    const std::optional<Verdict> v = ParseVerdict(verdict);
+    if (!v) r.Fail(r.Pointer("verdict"), json(verdict), "must be \"pass\", \"fail\" or \"error\"");
+    out.verdict = *v;
+    out.reasons = r.Strings("reasons");
+    out.wall_s = r.Number("wall_s");
+    out.trace_sha256 = r.StringOrNull("trace_sha256");
+    if (const json& m = r.At("metrics"); !m.is_null()) {
+      out.metrics = MetricsFromJson(m, source, r.Pointer("metrics"));
+    }
+    if (r.Has("input_error")) {
+      out.input_error = r.Bool("input_error");
+      if (!out.input_error) {
+        r.Fail(r.Pointer("input_error"), json(false), "must be true when present");
+      }
+    }
+    // A judged run has all of its details; a record made by the parent none.
+    if (r.Has("trace")) {
+      RunDetails d;
+      if (const json& v2 = r.At("violation"); !v2.is_null()) {
+        d.violation = ViolationFromJson(v2, source, r.Pointer("violation"));
+      }
+      d.duration_s = r.Number("duration_s");
+      d.simulated_s = r.Number("simulated_s");
+      d.trace_file = r.String("trace");
+      d.events = EventsFromJson(r.At("events"), source, r.Pointer("events"));
+      const json& faults = r.Array("faults");
+      for (size_t i = 0; i < faults.size(); ++i) {
+        ObjectReader f(faults[i], source, r.Pointer("faults") + "/" + std::to_string(i));
+        d.fault_fired_at_s.push_back(f.NumberOrNull("fired_at_s"));
+        f.Finish();
+      }
+      const json& checks = r.Array("checks");
+      for (size_t i = 0; i < checks.size(); ++i) {
+        d.checks.push_back(
+            CheckResultFromJson(checks[i], source, r.Pointer("checks") + "/" + std::to_string(i)));
+      }
+      d.notes = r.Strings("notes");
+      if (const json& g = r.At("golden"); !g.is_null()) {
+        d.golden = GoldenFromJson(g, source, r.Pointer("golden"));
+      }
+      d.expected_failures = r.Strings("expected_failures");
+      if (r.Has("bless")) d.bless = r.String("bless");
+      out.details = std::move(d);
+    }
+    r.Finish();
+    return out;
+  }
+}
+
+json SuiteSummary::ToJson() const {
+  json list = json::array();
+  for (const RunResult& r : runs) list.push_back(r.ToJson());
+  return {{"faultbench_version", faultbench_version},
+          {"git_commit", git_commit},
+          {"bullet_version", bullet_version},
+          {"compiler", compiler},
+          {"iso_table", iso_table},
+          {"iso_edition_note", iso_edition_note},
+          {"golden_dir", golden_dir},
+          {"blessed", blessed},
+          {"jobs", jobs},
+          {"wall_s", wall_s},
+          {"control_dt_s", control_dt_s},
+          {"physics_substeps", physics_substeps},
+          {"interrupted", interrupted},
+          {"runs", list}};
+}
+
+SuiteSummary SuiteSummary::FromJson(const json& value, const std::string& source) {
+  ObjectReader r(value, source, "");
+  SuiteSummary s;
+  s.faultbench_version = r.String("faultbench_version");
+  s.git_commit = r.String("git_commit");
+  s.bullet_version = r.String("bullet_version");
+  s.compiler = r.String("compiler");
+  s.iso_table = r.String("iso_table");
+  s.iso_edition_note = r.String("iso_edition_note");
+  s.golden_dir = r.String("golden_dir");
+  s.blessed = r.Bool("blessed");
+  s.jobs = r.Integer("jobs");
+  s.wall_s = r.Number("wall_s");
+  s.control_dt_s = r.Number("control_dt_s");
+  s.physics_substeps = r.Integer("physics_substeps");
+  s.interrupted = r.Bool("interrupted");
+  const json& runs = r.Array("runs");
+  for (size_t i = 0; i < runs.size(); ++i) {
+    // Each run's pointers are relative to the run; name the run in the source.
+    s.runs.push_back(RunResult::FromJson(runs[i], source + ": /runs/" + std::to_string(i)));
+  }
+  r.Finish();
+  return s;
+}
+
+}  // namespace faultbench

@@ -1,0 +1,344 @@
+// The typed run results: their JSON keys, ToJson/FromJson round trips, the
+// strict reader's messages, and bench/gate/summary.schema.json accepting
+// what ToJson writes and rejecting broken documents.
+#include "faultbench/gate/run_result.h"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "faultbench/common/error.h"
+
+namespace faultbench {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+RunMetrics Metrics() {
+  RunMetrics m;
+  m.impact_force_contact_loss_n = 12.5;
+  m.impact_f_ext_contact_loss_n = 0.0;
+  m.peak_f_ext_n = 15.25;
+  m.max_e_total_j = 0.125;
+  m.controller_work_j = -0.375;
+  m.min_tank_energy_j = 0.5;
+  m.max_tank_energy_j = 3.0;
+  m.contact_loss_time_s = 9.5;
+  m.screw_rise_m = 0.0245;
+  m.screw_free = true;
+  return m;
+}
+
+// A judged run with every optional part set.
+RunResult Judged() {
+  RunResult r;
+  r.case_name = "bit_slip";
+  r.controller = "energy_aware_impedance";
+  r.status = RunStatus::kReflexStop;
+  r.message = "joint 4 torque rate";
+  r.verdict = Verdict::kFail;
+  r.reasons = {"check torque_reflex failed", "golden: f_ext_z differs"};
+  r.wall_s = 1.5;
+  r.trace_sha256 = std::string(64, 'a');
+  r.metrics = Metrics();
+  RunDetails& d = r.details.emplace();
+  d.violation = LimitViolation{LimitViolation::Kind::kTorqueRate, 9.75, 3, 1200.0, 1000.0};
+  d.duration_s = 9.75;
+  d.simulated_s = 9.75;
+  d.trace_file = "trace.csv";
+  d.events.engage_start_s = 0.5;
+  d.events.contact_loss_s = 9.5;
+  d.fault_fired_at_s = {9.25, std::nullopt};
+  CheckResult check;
+  check.name = "torque_reflex";
+  check.passed = false;
+  check.value = std::numeric_limits<double>::infinity();  // written as null
+  check.limit = 1000.0;
+  check.unit = "N·m/s";
+  check.limit_source = "Franka";
+  check.first_violation_s = 9.75;
+  check.detail = "rate";
+  d.checks = {check};
+  d.notes = {"energy_total not checked"};
+  GoldenOutcome& g = d.golden.emplace();
+  g.file = "golden/bit_slip/energy_aware_impedance.golden";
+  g.comparison.pass = false;
+  g.comparison.failures = {"f_ext_z differs", "golden made with ..."};
+  g.comparison.provenance = "golden made with ...";
+  g.unapproved = "golden/bit_slip/energy_aware_impedance.unapproved.golden";
+  d.expected_failures = {"iso_transient_force_human"};
+  return r;
+}
+
+RunResult Blessed() {
+  RunResult r = Judged();
+  r.status = RunStatus::kCompleted;
+  r.message = "";
+  r.verdict = Verdict::kPass;
+  r.reasons.clear();
+  r.details->violation.reset();
+  r.details->golden = GoldenOutcome{"golden/x.golden", true, {}, std::nullopt};
+  r.details->bless = "new golden";
+  return r;
+}
+
+SuiteSummary Suite() {
+  SuiteSummary s;
+  s.faultbench_version = "0.1.0";
+  s.git_commit = "abc";
+  s.bullet_version = "3.24";
+  s.compiler = "GNU 12.2.0";
+  s.iso_table = "bench/data/iso_ts_15066.json";
+  s.iso_edition_note = "secondary sources";
+  s.golden_dir = "golden";
+  s.jobs = 2;
+  s.wall_s = 3.5;
+  s.control_dt_s = 1e-3;
+  s.physics_substeps = 2;
+  s.runs = {Judged(), Blessed(),
+            RunResult::Error("nominal", "plugin", "run crashed: signal 11", "run error: ", false),
+            RunResult::Error("typo", "cartesian_impedance", "typo.json: /durations: unknown key",
+                             "bad input: ", true)};
+  return s;
+}
+
+std::vector<std::string> Keys(const json& object) {
+  std::vector<std::string> keys;
+  for (auto it = object.begin(); it != object.end(); ++it) keys.push_back(it.key());
+  return keys;
+}
+
+TEST(RunResult, JudgedRunHasTheSummaryKeys) {
+  // The keys of a per-run summary.json as the bench wrote them before the
+  // typed records (sorted, as nlohmann writes them).
+  EXPECT_EQ(Keys(Judged().ToJson()),
+            (std::vector<std::string>{"case", "checks", "controller", "duration_s", "events",
+                                      "expected_failures", "faults", "golden", "message",
+                                      "metrics", "notes", "reasons", "simulated_s", "status",
+                                      "trace", "trace_sha256", "verdict", "violation", "wall_s"}));
+  const json j = Judged().ToJson();
+  EXPECT_EQ(j.at("status"), "reflex_stop");
+  EXPECT_EQ(j.at("verdict"), "fail");
+  EXPECT_EQ(j.at("violation"), (json{{"kind", "torque_rate"}, {"time_s", 9.75}, {"joint", 4},
+                                     {"value", 1200.0}, {"limit", 1000.0}}));
+  EXPECT_EQ(j.at("faults"), (json::array({{{"fired_at_s", 9.25}}, {{"fired_at_s", nullptr}}})));
+  EXPECT_TRUE(j.at("checks")[0].at("value").is_null());
+  EXPECT_EQ(j.at("golden").at("unapproved"),
+            "golden/bit_slip/energy_aware_impedance.unapproved.golden");
+  EXPECT_EQ(j.at("events").at("unscrew_start_s"), nullptr);
+  EXPECT_EQ(Keys(Blessed().ToJson().at("golden")), (std::vector<std::string>{"blessed", "file"}));
+  EXPECT_EQ(Blessed().ToJson().at("bless"), "new golden");
+}
+
+TEST(RunResult, ErrorRecordsKeepTheirShortShape) {
+  const json crash =
+      RunResult::Error("nominal", "p", "run crashed: signal 11", "run error: ", false).ToJson();
+  EXPECT_EQ(crash, (json{{"case", "nominal"},
+                         {"controller", "p"},
+                         {"status", "error"},
+                         {"message", "run crashed: signal 11"},
+                         {"verdict", "error"},
+                         {"reasons", {"run error: run crashed: signal 11"}},
+                         {"wall_s", 0.0},
+                         {"trace_sha256", nullptr},
+                         {"metrics", nullptr}}));
+  const json bad = RunResult::Error("typo", "c", "m", "bad input: ", true).ToJson();
+  EXPECT_EQ(bad.at("input_error"), true);
+  EXPECT_EQ(bad.at("reasons"), json::array({"bad input: m"}));
+}
+
+TEST(RunResult, RoundTripsThroughJson) {
+  for (const RunResult& r : Suite().runs) {
+    const json once = r.ToJson();
+    const RunResult back = RunResult::FromJson(once, "summary.json");
+    EXPECT_EQ(back.ToJson(), once);
+    EXPECT_EQ(back.case_name, r.case_name);
+    EXPECT_EQ(back.verdict, r.verdict);
+    EXPECT_EQ(back.details.has_value(), r.details.has_value());
+  }
+  const RunResult back = RunResult::FromJson(Judged().ToJson(), "s");
+  EXPECT_EQ(back.details->violation->joint, 3);
+  EXPECT_TRUE(std::isnan(back.details->checks[0].value));
+  EXPECT_EQ(back.metrics->impact_force_contact_loss_n, 12.5);
+  EXPECT_FALSE(back.metrics->impact_force_after_push_n.has_value());
+  const SuiteSummary suite = Suite();
+  EXPECT_EQ(SuiteSummary::FromJson(suite.ToJson(), "summary.json").ToJson(), suite.ToJson());
+}
+
+std::string FromJsonError(const json& j) {
+  try {
+    RunResult::FromJson(j, "out/summary.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(RunResult, FromJsonNamesFilePointerValueAndWhatIsAllowed) {
+  json j = Judged().ToJson();
+  j.erase("verdict");
+  EXPECT_EQ(FromJsonError(j), "out/summary.json: /verdict: missing (required)");
+  j = Judged().ToJson();
+  j["verdict"] = "passed";
+  EXPECT_EQ(FromJsonError(j),
+            "out/summary.json: /verdict: must be \"pass\", \"fail\" or \"error\", got a string "
+            "\"passed\"");
+  j = Judged().ToJson();
+  j["status"] = "done";
+  EXPECT_EQ(FromJsonError(j),
+            "out/summary.json: /status: must be \"completed\", \"reflex_stop\" or \"error\", got "
+            "a string \"done\"");
+  j = Judged().ToJson();
+  j["metrics"]["peak_f_ext_n"] = "15";
+  EXPECT_EQ(FromJsonError(j),
+            "out/summary.json: /metrics/peak_f_ext_n: must be a number, got a string \"15\"");
+  j = Judged().ToJson();
+  j["checks"][0]["colour"] = 1;
+  EXPECT_EQ(FromJsonError(j),
+            "out/summary.json: /checks/0/colour: unknown key; allowed here: detail, "
+            "first_violation_s, limit, limit_source, lower_bound, name, passed, unit, value");
+  j = Judged().ToJson();
+  j["violation"]["joint"] = 8;
+  EXPECT_EQ(FromJsonError(j),
+            "out/summary.json: /violation/joint: must be a joint 1-7, got a number 8");
+  j = Judged().ToJson();
+  j.erase("checks");  // a judged run (it has "trace") has all of its details
+  EXPECT_EQ(FromJsonError(j), "out/summary.json: /checks: missing (required)");
+  j = Judged().ToJson();
+  j["reasons"][1] = 2;
+  EXPECT_EQ(FromJsonError(j), "out/summary.json: /reasons/1: must be a string, got a number 2");
+  EXPECT_EQ(FromJsonError(json::array()), "out/summary.json: /: must be an object, got an array []");
+  json suite = Suite().ToJson();
+  suite["runs"][2].erase("case");
+  try {
+    SuiteSummary::FromJson(suite, "out/summary.json");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "out/summary.json: /runs/2: /case: missing (required)");
+  }
+}
+
+// ------------------------------------------------ the JSON Schema ---
+
+// Runs bench/gate/test/validate_summary.py once on all `documents` (of one
+// kind, "--suite" or "--run"); returns its exit code and, per document, the
+// lines of its output that name it.
+struct Validation {
+  int exit_code = -1;
+  std::vector<std::string> lines;  // per document
+  std::string output;
+};
+
+Validation Validate(const std::string& kind, const std::vector<json>& documents) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("faultbench_run_result_test_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path source = FAULTBENCH_SOURCE_DIR;
+  std::string command = "python3 " + (source / "bench/gate/test/validate_summary.py").string() +
+                        " " + (source / "bench/gate/summary.schema.json").string() + " " + kind;
+  for (size_t i = 0; i < documents.size(); ++i) {
+    const fs::path file = dir / ("doc" + std::to_string(i) + ".json");
+    std::ofstream(file) << documents[i].dump(2) << "\n";
+    command += " " + file.string();
+  }
+  command += " >" + (dir / "log").string() + " 2>&1";
+  const int status = std::system(command.c_str());
+  Validation v;
+  v.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::stringstream text;
+  text << std::ifstream(dir / "log").rdbuf();
+  v.output = text.str();
+  v.lines.resize(documents.size());
+  std::istringstream lines(v.output);
+  for (std::string line; std::getline(lines, line);) {
+    for (size_t i = 0; i < documents.size(); ++i) {
+      const std::string prefix = (dir / ("doc" + std::to_string(i) + ".json: ")).string();
+      if (line.rfind(prefix, 0) == 0) v.lines[i] += line.substr(prefix.size()) + "\n";
+    }
+  }
+  fs::remove_all(dir);
+  return v;
+}
+
+TEST(SummarySchema, AcceptsWhatTheBenchWrites) {
+  const Validation suite = Validate("--suite", {Suite().ToJson()});
+  EXPECT_EQ(suite.exit_code, 0) << suite.output;
+  std::vector<json> runs;
+  for (const RunResult& r : Suite().runs) runs.push_back(r.ToJson());
+  const Validation run = Validate("--run", runs);
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("validate_summary: 4 documents, 0 invalid"), std::string::npos)
+      << run.output;
+}
+
+struct Bad {
+  const char* what;
+  json document;
+  std::string expected;  // in the validator's lines for this document
+};
+
+void ExpectRejected(const std::string& kind, const std::vector<Bad>& bad) {
+  std::vector<json> documents;
+  for (const Bad& b : bad) documents.push_back(b.document);
+  const Validation v = Validate(kind, documents);
+  EXPECT_EQ(v.exit_code, 1) << v.output;
+  EXPECT_NE(v.output.find("validate_summary: " + std::to_string(bad.size()) + " documents, " +
+                          std::to_string(bad.size()) + " invalid"),
+            std::string::npos)
+      << v.output;
+  for (size_t i = 0; i < bad.size(); ++i) {
+    EXPECT_NE(v.lines[i].find(bad[i].expected), std::string::npos)
+        << bad[i].what << ": " << v.lines[i] << "\n(all: " << v.output << ")";
+  }
+}
+
+TEST(SummarySchema, RejectsMissingKeysWrongVerdictsAndStrayKeys) {
+  std::vector<Bad> suites;
+  json j = Suite().ToJson();
+  j["runs"][0].erase("verdict");
+  suites.push_back({"run without verdict", j, "/runs/0: 'verdict' is a required property"});
+  j = Suite().ToJson();
+  j["runs"][1]["verdict"] = "passed";
+  suites.push_back({"wrong verdict", j, "/runs/1/verdict: 'passed' is not one of"});
+  j = Suite().ToJson();
+  j.erase("control_dt_s");
+  suites.push_back({"suite without control_dt_s", j, "/: 'control_dt_s' is a required property"});
+  j = Suite().ToJson();
+  j["runs"][0]["status"] = "crashed";
+  suites.push_back({"wrong status", j, "/runs/0/status: 'crashed' is not one of"});
+  ExpectRejected("--suite", suites);
+
+  std::vector<Bad> runs;
+  j = Judged().ToJson();
+  j["colour"] = "red";
+  runs.push_back({"stray key", j, "('colour' was unexpected)"});
+  j = Judged().ToJson();
+  j.erase("checks");
+  runs.push_back({"judged run without checks", j, "/: 'checks' is a dependency of 'trace'"});
+  j = Judged().ToJson();
+  j["metrics"].erase("screw_free");
+  runs.push_back({"metrics without screw_free", j, "/metrics: 'screw_free' is a required property"});
+  j = Judged().ToJson();
+  j["trace_sha256"] = "xyz";
+  runs.push_back({"bad hash", j, "/trace_sha256: 'xyz' does not match"});
+  j = RunResult::Error("a", "b", "m", "bad input: ", true).ToJson();
+  j["input_error"] = false;
+  runs.push_back({"input_error false", j, "/input_error: True was expected"});
+  j = Judged().ToJson();
+  j["verdict"] = "ok";
+  runs.push_back({"run with a wrong verdict", j, "/verdict: 'ok' is not one of"});
+  ExpectRejected("--run", runs);
+}
+
+}  // namespace
+}  // namespace faultbench
