@@ -2,7 +2,8 @@
 #                           [CASES <name or file>...] [PREFIX <test name prefix>])
 # Adds one CTest test per case that runs `faultbench run` for the controller
 # against the goldens in GOLDEN and fails on any verdict but pass. CASES
-# defaults to the shipped default suite. Bless the goldens once with
+# defaults to the shipped default suite (faults/cases/default_suite.txt, the
+# list faultbench's DefaultCaseFiles() reads). Bless the goldens once with
 # `faultbench bless --controller ... --golden <dir>` and commit them.
 function(faultbench_add_gate_tests)
   cmake_parse_arguments(ARG "" "CONTROLLER;GOLDEN;PREFIX" "CASES" ${ARGN})
@@ -10,7 +11,22 @@ function(faultbench_add_gate_tests)
     message(FATAL_ERROR "faultbench_add_gate_tests: CONTROLLER and GOLDEN are required")
   endif()
   if(NOT ARG_CASES)
-    set(ARG_CASES nominal broken_shaft stripped_head bit_slip human_push paper_protocol)
+    if(NOT FAULTBENCH_DEFAULT_SUITE_FILE OR NOT EXISTS "${FAULTBENCH_DEFAULT_SUITE_FILE}")
+      message(FATAL_ERROR "faultbench_add_gate_tests: the default suite's case list "
+                          "FAULTBENCH_DEFAULT_SUITE_FILE = '${FAULTBENCH_DEFAULT_SUITE_FILE}' "
+                          "does not exist; pass CASES")
+    endif()
+    file(STRINGS "${FAULTBENCH_DEFAULT_SUITE_FILE}" lines)
+    foreach(line IN LISTS lines)
+      if(line STREQUAL "" OR line MATCHES "^#")
+        continue()
+      endif()
+      if(NOT line MATCHES "^[a-z0-9_]+$")
+        message(FATAL_ERROR "${FAULTBENCH_DEFAULT_SUITE_FILE}: \"${line}\": a case name is "
+                            "[a-z0-9_]+ (one per line; # starts a comment line)")
+      endif()
+      list(APPEND ARG_CASES "${line}")
+    endforeach()
   endif()
   if(NOT ARG_PREFIX)
     set(ARG_PREFIX "faultbench.")

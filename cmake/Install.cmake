@@ -23,9 +23,12 @@ install(DIRECTORY golden/ DESTINATION ${FB_SHARE}/golden
         FILES_MATCHING PATTERN "*.golden" PATTERN "*.unapproved.golden" EXCLUDE)
 
 set(FB_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/faultbench)
+# The default suite's case list, for faultbench_add_gate_tests() without CASES.
+set(FB_DEFAULT_SUITE_FILE ${FB_SHARE}/faults/cases/default_suite.txt)
 install(EXPORT faultbenchTargets NAMESPACE faultbench:: DESTINATION ${FB_CMAKE_DIR})
 configure_package_config_file(cmake/faultbenchConfig.cmake.in
-  ${CMAKE_CURRENT_BINARY_DIR}/faultbenchConfig.cmake INSTALL_DESTINATION ${FB_CMAKE_DIR})
+  ${CMAKE_CURRENT_BINARY_DIR}/faultbenchConfig.cmake INSTALL_DESTINATION ${FB_CMAKE_DIR}
+  PATH_VARS FB_DEFAULT_SUITE_FILE)
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/faultbenchConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/faultbenchConfig.cmake

@@ -18,8 +18,6 @@
 #include "faultbench/common/error.h"
 #include "faultbench/common/sha256.h"
 #include "faultbench/controllers/controller_registry.h"
-#include "faultbench/controllers/energy_aware_impedance.h"
-#include "faultbench/controllers/hybrid_force_impedance.h"
 #include "faultbench/faults/builtin_faults.h"
 #include "faultbench/faults/case_file.h"
 #include "faultbench/faults/timeline.h"
@@ -27,6 +25,7 @@
 #include "faultbench/run/suite.h"
 #include "faultbench/sim/demo.h"
 #include "faultbench/sim/world.h"
+#include "faultbench/task/cell_channels.h"
 
 namespace fb = faultbench;
 
@@ -89,10 +88,7 @@ std::filesystem::path ResolveCase(const std::string& arg) {
 fb::ControllerEntry MakeEntry(const std::string& name) {
   fb::ControllerEntry entry;
   entry.name = name;
-  // The hybrid controller engages with its own force loop; the impedance
-  // controllers (and plugins) by the pose offset of the paper's protocol.
-  entry.strategy = name == "hybrid_force_impedance" ? fb::EngageStrategy::kForceLoop
-                                                    : fb::EngageStrategy::kPoseOffset;
+  entry.strategy = fb::EngageStrategyOf(name, "--controller " + name);
   return entry;
 }
 
@@ -111,28 +107,6 @@ std::string FormatMetric(const std::optional<double>& v) {
   char buffer[32];
   std::snprintf(buffer, sizeof(buffer), "%.1f", *v);
   return buffer;
-}
-
-// What a built-in controller promises about its energy, from its
-// parameters; checked on the physics. Plugins promise nothing (yet).
-fb::ControllerPromises PromisesFor(const std::string& name, const nlohmann::json& params,
-                                   const std::string& source) {
-  fb::ControllerPromises p;
-  auto tank = [&p](const fb::EnergyTankParams& t) {
-    p.tank_min_j = t.energy_min_j;
-    p.tank_max_j = t.energy_max_j;
-    p.tank_initial_j = t.energy_initial_j;
-  };
-  if (name == "energy_aware_impedance") {
-    const auto params_ = fb::EnergyAwareImpedanceParams::FromJson(params, source);
-    p.max_e_total_j = params_.energy_limit_j;
-    tank(params_.tank);
-    p.source = "energy_aware_impedance parameters energy_limit_j and tank_* (paper Table I)";
-  } else if (name == "hybrid_force_impedance") {
-    tank(fb::HybridForceImpedanceParams::FromJson(params, source).tank);
-    p.source = "hybrid_force_impedance parameters tank_* (paper Table I)";
-  }
-  return p;
 }
 
 std::string FileSha256(const std::filesystem::path& file) {
@@ -187,24 +161,21 @@ std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSetting
                            ": not a selected controller");
     }
   }
-  // Every trace column a golden can hold for these controllers, to check the
-  // names in the cases' golden_tolerances.
-  std::vector<std::string> columns = {"f_ext_x", "f_ext_y", "f_ext_z", "m_ext_x", "m_ext_y",
-                                      "m_ext_z", "f_tool_x", "f_tool_y", "f_tool_z", "m_tool_x",
-                                      "m_tool_y", "m_tool_z", "tcp_x", "tcp_y", "tcp_z",
-                                      "e_kin_j", "p_ctrl_w", "w_ctrl_j", "screw_rise_m"};
-  for (const char* ch : {"bench", "plate", "head", "recess", "human"}) {
-    for (const char* axis : {"_x", "_y", "_z", "_peak"}) columns.push_back(std::string("f_") + ch + axis);
-  }
+  // Every trace column a run of these controllers writes, to check the
+  // signal names in the cases' golden_tolerances.
+  std::vector<std::string> columns;
   for (const std::string& c : controllers) {
+    std::unique_ptr<fb::Controller> controller;
     try {
-      for (const std::string& t : fb::MakeController(c, extra.value(c, nlohmann::json::object()),
-                                                     "--controller " + c)
-                                      ->TelemetryNames()) {
-        columns.push_back("ctl_" + t);
-      }
+      controller =
+          fb::MakeController(c, extra.value(c, nlohmann::json::object()), "--controller " + c);
     } catch (const fb::InputError&) {
-      // Reported per run below.
+      continue;  // reported per run below
+    }
+    for (const std::string& column : fb::RunTraceColumns(*controller, settings)) {
+      if (std::find(columns.begin(), columns.end(), column) == columns.end()) {
+        columns.push_back(column);
+      }
     }
   }
   const std::vector<std::string> known_signals = fb::SelectGoldenSignals(columns);
@@ -233,7 +204,7 @@ std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSetting
         params.merge_patch(it->second);
       }
       fb::MakeController(c, params, source);  // validates name and parameters
-      item.promises = PromisesFor(c, params, source);
+      item.promises = fb::PromisesOf(c, params, source);
       item.case_sha256 = case_sha;
       item.params_sha256 = fb::Sha256Hex(params.dump());
       items.push_back(std::move(item));
@@ -245,7 +216,8 @@ std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSetting
 }
 
 fb::SuiteOptions Options(int jobs, const std::filesystem::path& out,
-                         const std::filesystem::path& golden, bool bless) {
+                         const std::filesystem::path& golden, bool bless,
+                         const fb::RunSettings& settings) {
   fb::SuiteOptions o;
   o.jobs = jobs;
   o.out = out;
@@ -253,14 +225,7 @@ fb::SuiteOptions Options(int jobs, const std::filesystem::path& out,
   o.bless = bless;
   o.iso_table = fb::DefaultIsoTablePath();
   fb::IsoTable::Load(o.iso_table);  // bad table = bad input, before any run
-  // Pressure areas: the palm on the drill housing (CellParams), and the bit
-  // tip's 2.5 mm radius for anything the bit touches.
-  const double tip_cm2 = 3.14159265358979 * 0.25 * 0.25;
-  o.contact_area_cm2 = {{"human", fb::CellParams{}.hand_contact_area_cm2},
-                        {"plate", tip_cm2},
-                        {"bench", tip_cm2},
-                        {"head", tip_cm2},
-                        {"recess", tip_cm2}};
+  o.contact_area_cm2 = fb::ContactAreasCm2(settings.cell);
   o.faultbench_version = FAULTBENCH_VERSION;
   o.git_commit = FAULTBENCH_GIT_COMMIT;
   o.bullet_version = FAULTBENCH_BULLET_VERSION;
@@ -276,7 +241,7 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
   for (const fb::RunResult& e : input_errors) {
     std::cerr << "faultbench: error: " << e.message << "\n";
   }
-  const fb::SuiteOptions options = Options(jobs, out, golden, bless);
+  const fb::SuiteOptions options = Options(jobs, out, golden, bless, settings);
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) throw fb::InputError(out.string() + ": cannot create output folder: " + ec.message());

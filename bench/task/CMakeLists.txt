@@ -4,6 +4,7 @@
 faultbench_add_library(task
   SOURCES
     src/fault.cpp
+    src/cell_channels.cpp
     src/scenario.cpp
     src/unscrew_task.cpp
     src/unscrewing_cell.cpp

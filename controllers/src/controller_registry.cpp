@@ -7,9 +7,96 @@
 #include "faultbench/controllers/plugin_loader.h"
 
 namespace faultbench {
+namespace {
+
+void TankPromises(const EnergyTankParams& t, ControllerPromises* p) {
+  p->tank_min_j = t.energy_min_j;
+  p->tank_max_j = t.energy_max_j;
+  p->tank_initial_j = t.energy_initial_j;
+}
+
+std::vector<BuiltinController> MakeTable() {
+  std::vector<BuiltinController> table;
+  // The impedance controller promises nothing about its energy.
+  table.push_back({CartesianImpedance::kName, EngageStrategy::kPoseOffset,
+                   [](const nlohmann::json& params, const std::string& source) {
+                     return std::make_unique<CartesianImpedance>(
+                         CartesianImpedanceParams::FromJson(params, source));
+                   },
+                   [](const nlohmann::json& params, const std::string& source) {
+                     CartesianImpedanceParams::FromJson(params, source);  // validates
+                     return ControllerPromises{};
+                   }});
+  table.push_back({EnergyAwareImpedance::kName, EngageStrategy::kPoseOffset,
+                   [](const nlohmann::json& params, const std::string& source) {
+                     return std::make_unique<EnergyAwareImpedance>(
+                         EnergyAwareImpedanceParams::FromJson(params, source));
+                   },
+                   [](const nlohmann::json& params, const std::string& source) {
+                     const auto p = EnergyAwareImpedanceParams::FromJson(params, source);
+                     ControllerPromises out;
+                     out.max_e_total_j = p.energy_limit_j;
+                     TankPromises(p.tank, &out);
+                     out.source =
+                         "energy_aware_impedance parameters energy_limit_j and tank_* (paper "
+                         "Table I)";
+                     return out;
+                   }});
+  // The hybrid controller engages with its own force loop.
+  table.push_back({HybridForceImpedance::kName, EngageStrategy::kForceLoop,
+                   [](const nlohmann::json& params, const std::string& source) {
+                     return std::make_unique<HybridForceImpedance>(
+                         HybridForceImpedanceParams::FromJson(params, source));
+                   },
+                   [](const nlohmann::json& params, const std::string& source) {
+                     ControllerPromises out;
+                     TankPromises(HybridForceImpedanceParams::FromJson(params, source).tank, &out);
+                     out.source = "hybrid_force_impedance parameters tank_* (paper Table I)";
+                     return out;
+                   }});
+  return table;
+}
+
+[[noreturn]] void ThrowUnknown(std::string_view name, const std::string& source_label) {
+  std::string known;
+  for (const std::string& n : BuiltinControllerNames()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError(source_label + ": unknown controller \"" + std::string(name) +
+                   "\": known controllers are " + known + ", or a plugin path ending in \".so\"");
+}
+
+}  // namespace
+
+const std::vector<BuiltinController>& BuiltinControllers() {
+  static const std::vector<BuiltinController> table = MakeTable();
+  return table;
+}
+
+const BuiltinController* FindBuiltinController(std::string_view name) {
+  for (const BuiltinController& c : BuiltinControllers()) {
+    if (c.name == name) return &c;
+  }
+  return nullptr;
+}
 
 std::vector<std::string> BuiltinControllerNames() {
-  return {CartesianImpedance::kName, EnergyAwareImpedance::kName, HybridForceImpedance::kName};
+  std::vector<std::string> names;
+  for (const BuiltinController& c : BuiltinControllers()) names.push_back(c.name);
+  return names;
+}
+
+EngageStrategy EngageStrategyOf(std::string_view name_or_path, const std::string& source_label) {
+  if (name_or_path.ends_with(".so")) return EngageStrategy::kPoseOffset;
+  const BuiltinController* c = FindBuiltinController(name_or_path);
+  if (c == nullptr) ThrowUnknown(name_or_path, source_label);
+  return c->strategy;
+}
+
+ControllerPromises PromisesOf(std::string_view name_or_path, const nlohmann::json& params,
+                              const std::string& source_label) {
+  if (name_or_path.ends_with(".so")) return {};
+  const BuiltinController* c = FindBuiltinController(name_or_path);
+  if (c == nullptr) ThrowUnknown(name_or_path, source_label);
+  return c->promises(params, source_label);
 }
 
 std::unique_ptr<Controller> MakeController(std::string_view name_or_path,
@@ -18,23 +105,9 @@ std::unique_ptr<Controller> MakeController(std::string_view name_or_path,
   if (name_or_path.ends_with(".so")) {
     return LoadPluginController(std::string(name_or_path), params, source_label);
   }
-  if (name_or_path == CartesianImpedance::kName) {
-    return std::make_unique<CartesianImpedance>(
-        CartesianImpedanceParams::FromJson(params, source_label));
-  }
-  if (name_or_path == EnergyAwareImpedance::kName) {
-    return std::make_unique<EnergyAwareImpedance>(
-        EnergyAwareImpedanceParams::FromJson(params, source_label));
-  }
-  if (name_or_path == HybridForceImpedance::kName) {
-    return std::make_unique<HybridForceImpedance>(
-        HybridForceImpedanceParams::FromJson(params, source_label));
-  }
-  std::string known;
-  for (const std::string& n : BuiltinControllerNames()) known += (known.empty() ? "" : ", ") + n;
-  throw InputError(source_label + ": unknown controller \"" + std::string(name_or_path) +
-                   "\": known controllers are " + known +
-                   ", or a plugin path ending in \".so\"");
+  const BuiltinController* c = FindBuiltinController(name_or_path);
+  if (c == nullptr) ThrowUnknown(name_or_path, source_label);
+  return c->make(params, source_label);
 }
 
 }  // namespace faultbench

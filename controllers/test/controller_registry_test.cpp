@@ -78,5 +78,72 @@ TEST(ControllerRegistry, SoPathGoesToTheLoader) {
   }
 }
 
+// The registry entry is the one home of a controller's facts: its factory
+// builds a controller of that name, its engage strategy and its promises
+// are those of the paper's controllers (Table I parameters).
+TEST(ControllerRegistry, EntriesCarryNameFactoryStrategyAndPromises) {
+  ASSERT_EQ(BuiltinControllers().size(), 3u);
+  for (const BuiltinController& c : BuiltinControllers()) {
+    EXPECT_EQ(c.make(nlohmann::json(), "t")->Name(), c.name);
+    EXPECT_EQ(FindBuiltinController(c.name), &c);
+    EXPECT_EQ(EngageStrategyOf(c.name, "t"), c.strategy);
+  }
+  EXPECT_EQ(FindBuiltinController("no_such"), nullptr);
+  EXPECT_EQ(FindBuiltinController("hybrid_force_impedance")->strategy, EngageStrategy::kForceLoop);
+  EXPECT_EQ(FindBuiltinController("cartesian_impedance")->strategy, EngageStrategy::kPoseOffset);
+  EXPECT_EQ(FindBuiltinController("energy_aware_impedance")->strategy,
+            EngageStrategy::kPoseOffset);
+  EXPECT_EQ(EngageStrategyOf("/plugins/libx.so", "t"), EngageStrategy::kPoseOffset);
+
+  const ControllerPromises none = PromisesOf("cartesian_impedance", nlohmann::json(), "t");
+  EXPECT_FALSE(none.max_e_total_j || none.tank_min_j || none.tank_max_j || none.tank_initial_j);
+  // Defaults of Table I: E_max 0.7 J, tank [0.5, 5] J starting at 3 J.
+  const ControllerPromises ea = PromisesOf("energy_aware_impedance", nlohmann::json(), "t");
+  EXPECT_EQ(ea.max_e_total_j, 0.7);
+  EXPECT_EQ(ea.tank_min_j, 0.5);
+  EXPECT_EQ(ea.tank_max_j, 5.0);
+  EXPECT_EQ(ea.tank_initial_j, 3.0);
+  EXPECT_EQ(ea.source,
+            "energy_aware_impedance parameters energy_limit_j and tank_* (paper Table I)");
+  // The promises follow the parameters.
+  const ControllerPromises hy = PromisesOf(
+      "hybrid_force_impedance",
+      nlohmann::json{{"tank_energy_max_j", 4.0}, {"tank_energy_initial_j", 2.0}}, "t");
+  EXPECT_FALSE(hy.max_e_total_j.has_value());
+  EXPECT_EQ(hy.tank_min_j, 0.5);
+  EXPECT_EQ(hy.tank_max_j, 4.0);
+  EXPECT_EQ(hy.tank_initial_j, 2.0);
+  EXPECT_EQ(hy.source, "hybrid_force_impedance parameters tank_* (paper Table I)");
+  EXPECT_EQ(PromisesOf("energy_aware_impedance", nlohmann::json{{"energy_limit_j", 0.25}}, "t")
+                .max_e_total_j,
+            0.25);
+  const ControllerPromises plugin = PromisesOf("/plugins/libx.so", nlohmann::json(), "t");
+  EXPECT_FALSE(plugin.max_e_total_j || plugin.tank_min_j);
+}
+
+TEST(ControllerRegistry, StrategyAndPromisesOfAnUnknownNameOrBadParametersAreInputErrors) {
+  const std::string unknown =
+      "c.json: unknown controller \"nope\": known controllers are cartesian_impedance, "
+      "energy_aware_impedance, hybrid_force_impedance, or a plugin path ending in \".so\"";
+  try {
+    EngageStrategyOf("nope", "c.json");
+    ADD_FAILURE() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), unknown);
+  }
+  try {
+    PromisesOf("nope", nlohmann::json(), "c.json");
+    ADD_FAILURE() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), unknown);
+  }
+  try {
+    PromisesOf("energy_aware_impedance", nlohmann::json{{"energy_limit_j", -1}}, "c.json");
+    ADD_FAILURE() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "c.json: /energy_limit_j = -1: must be in [0.001, 100] (J)");
+  }
+}
+
 }  // namespace
 }  // namespace faultbench

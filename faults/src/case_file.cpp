@@ -10,6 +10,7 @@
 #include "faultbench/common/data_paths.h"
 #include "faultbench/common/error.h"
 #include "faultbench/faults/json_fields.h"
+#include "faultbench/task/cell_channels.h"
 
 namespace faultbench {
 namespace {
@@ -193,10 +194,7 @@ const std::vector<std::string>& OverridableControllerNames() {
   return names;
 }
 
-const std::vector<std::string>& RegionChannelNames() {
-  static const std::vector<std::string> names = {"bench", "plate", "head", "recess", "human"};
-  return names;
-}
+const std::vector<std::string>& RegionChannelNames() { return CellChannelNames(); }
 
 Scenario ParseScenario(const std::string& text, const std::filesystem::path& file,
                        const FaultRegistry& registry, const CellParams& cell,
@@ -300,11 +298,23 @@ Scenario LoadScenario(const std::filesystem::path& file, const FaultRegistry& re
 std::filesystem::path DefaultCasesDir() { return DataFile("faults/cases"); }
 
 std::vector<std::filesystem::path> DefaultCaseFiles() {
+  // One home for the list: faults/cases/default_suite.txt, which the CMake
+  // gate helper (cmake/FaultbenchGate.cmake) reads too.
+  const std::filesystem::path list = DefaultCasesDir() / "default_suite.txt";
+  std::ifstream in(list);
+  if (!in) throw InputError(list.string() + ": cannot open the default suite's case list");
   std::vector<std::filesystem::path> files;
-  for (const char* name :
-       {"nominal", "broken_shaft", "stripped_head", "bit_slip", "human_push", "paper_protocol"}) {
-    files.push_back(DefaultCasesDir() / (std::string(name) + ".json"));
+  int line_number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_number;
+    if (line.empty() || line.front() == '#') continue;
+    if (line.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") != std::string::npos) {
+      throw InputError(list.string() + ": line " + std::to_string(line_number) + ": \"" + line +
+                       "\": a case name is [a-z0-9_]+ (one per line; # starts a comment line)");
+    }
+    files.push_back(DefaultCasesDir() / (line + ".json"));
   }
+  if (files.empty()) throw InputError(list.string() + ": lists no case");
   return files;
 }
 

@@ -12,14 +12,10 @@
 namespace faultbench {
 namespace {
 
-const char* const kControllers[] = {"cartesian_impedance", "hybrid_force_impedance",
-                                    "energy_aware_impedance"};
-
 ControllerEntry Entry(const std::string& name) {
   ControllerEntry e;
   e.name = name;
-  e.strategy = name == "hybrid_force_impedance" ? EngageStrategy::kForceLoop
-                                                : EngageStrategy::kPoseOffset;
+  e.strategy = FindBuiltinController(name)->strategy;
   return e;
 }
 
@@ -50,7 +46,7 @@ int PhaseAt(const RunRecord& r, double t) {
 TEST(SuiteAcceptance, NominalUnscrewsFullyWithEveryController) {
   const CellParams cell;
   const TaskParams task;
-  for (const char* c : kControllers) {
+  for (const std::string& c : BuiltinControllerNames()) {
     const RunRecord r = RunShipped("nominal", c);
     ASSERT_EQ(r.outcome.status, RunOutcome::Status::kCompleted) << c << ": " << r.outcome.message;
     EXPECT_FALSE(r.events.contact_loss_s.has_value()) << c;
@@ -64,7 +60,7 @@ TEST(SuiteAcceptance, NominalUnscrewsFullyWithEveryController) {
 }
 
 TEST(SuiteAcceptance, BrokenShaftLosesContactWhenTheShortScrewComesFree) {
-  for (const char* c : kControllers) {
+  for (const std::string& c : BuiltinControllerNames()) {
     const RunRecord r = RunShipped("broken_shaft", c);
     ASSERT_EQ(r.outcome.status, RunOutcome::Status::kCompleted) << c << ": " << r.outcome.message;
     ASSERT_TRUE(r.events.contact_loss_s.has_value()) << c;
@@ -79,7 +75,7 @@ TEST(SuiteAcceptance, BrokenShaftLosesContactWhenTheShortScrewComesFree) {
 }
 
 TEST(SuiteAcceptance, StrippedHeadAndBitSlipShowTheSlipAtTheTriggerRise) {
-  for (const char* c : kControllers) {
+  for (const std::string& c : BuiltinControllerNames()) {
     const RunRecord stripped = RunShipped("stripped_head", c);
     ASSERT_EQ(stripped.outcome.status, RunOutcome::Status::kCompleted) << c;
     ASSERT_TRUE(stripped.fault_times_s.at(0).has_value()) << c;
@@ -108,7 +104,7 @@ TEST(SuiteAcceptance, StrippedHeadAndBitSlipShowTheSlipAtTheTriggerRise) {
 }
 
 TEST(SuiteAcceptance, HumanPushPushesHoldsAndReleasesInTheInteractionPhase) {
-  for (const char* c : kControllers) {
+  for (const std::string& c : BuiltinControllerNames()) {
     const RunRecord r = RunShipped("human_push", c);
     ASSERT_EQ(r.outcome.status, RunOutcome::Status::kCompleted) << c << ": " << r.outcome.message;
     ASSERT_TRUE(r.fault_times_s.at(0).has_value());

@@ -142,6 +142,21 @@ RunMetrics ComputeMetrics(const Trace& t, const TaskEvents& events) {
   return m;
 }
 
+std::vector<std::string> RunTraceColumns(const Controller& controller,
+                                         const RunSettings& settings) {
+  WorldConfig config;
+  config.urdf_path = DefaultUrdfPath();
+  config.physics_substeps = settings.physics_substeps;
+  config.control_dt_s = settings.control_dt_s;
+  config.boxes = {Workbench()};
+  config.q_initial = ReadyPose();  // any valid pose: nothing is stepped
+  World world(config);
+  UnscrewingCell cell(world, settings.cell);
+  UnscrewTask task(cell, settings.task, cell.SeatedTcpPose(), config.control_dt_s);
+  const CellHooks hooks(cell, task, {});
+  return TraceColumns(world, controller, &hooks);
+}
+
 RunRecord RunCase(const Scenario& scenario, const ControllerEntry& entry,
                   const ControllerFactory& make_controller, const FaultRegistry& registry,
                   const RunSettings& settings) {

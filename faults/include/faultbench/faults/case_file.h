@@ -45,8 +45,11 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
 /// Directory of the shipped cases (the source tree's faults/cases).
 std::filesystem::path DefaultCasesDir();
 
-/// The six shipped cases in suite order: nominal, broken_shaft,
-/// stripped_head, bit_slip, human_push, paper_protocol.
+/// The default suite's cases in suite order, as listed (one name per line,
+/// `#` comment lines) in faults/cases/default_suite.txt: nominal,
+/// broken_shaft, stripped_head, bit_slip, human_push, paper_protocol.
+/// Throws InputError naming the file and line for an unreadable list or a
+/// malformed name.
 std::vector<std::filesystem::path> DefaultCaseFiles();
 
 }  // namespace faultbench

@@ -35,6 +35,7 @@
 #include <nlohmann/json.hpp>
 
 #include "faultbench/common/body_region.h"
+#include "faultbench/common/controller_promises.h"
 #include "faultbench/common/limit_violation.h"
 #include "faultbench/common/trace.h"
 
@@ -110,18 +111,6 @@ class IsoTable {
 /// variable FAULTBENCH_DATA_DIR set, $FAULTBENCH_DATA_DIR/bench/data/... (as
 /// DefaultUrdfPath()).
 std::filesystem::path DefaultIsoTablePath();
-
-/// What a controller promises about its own energy (from its parameters).
-/// Empty fields promise nothing, and their checks are not run.
-struct ControllerPromises {
-  /// E_total never above this, J (energy-aware impedance: E_max).
-  std::optional<double> max_e_total_j;
-  /// Tank bounds E̲_tank, Ē_tank and initial energy E_tank(0), J.
-  std::optional<double> tank_min_j, tank_max_j, tank_initial_j;
-  /// Where the numbers come from, e.g. "energy_aware_impedance parameters
-  /// (paper Table I)"; quoted as the limit source of these checks.
-  std::string source;
-};
 
 /// Everything the checks read. The references must outlive the call.
 struct SafetyInputs {

@@ -60,6 +60,11 @@ RunRecord RunCase(const Scenario& scenario, const ControllerEntry& controller,
                   const ControllerFactory& make_controller, const FaultRegistry& faults,
                   const RunSettings& settings);
 
+/// The trace columns a run of `controller` writes (TraceColumns of a fresh
+/// world with the work cell and the runner's own columns; nothing is
+/// stepped). Golden signals and case tolerances are judged against these.
+std::vector<std::string> RunTraceColumns(const Controller& controller, const RunSettings& settings);
+
 /// Computes the metrics from a run's trace and events.
 RunMetrics ComputeMetrics(const Trace& trace, const TaskEvents& events);
 

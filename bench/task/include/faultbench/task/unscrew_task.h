@@ -4,20 +4,11 @@
 
 #include <optional>
 
+#include "faultbench/model/engage_strategy.h"
 #include "faultbench/sim/run_loop.h"
 #include "faultbench/task/unscrewing_cell.h"
 
 namespace faultbench {
-
-/// How the task produces the engagement force.
-enum class EngageStrategy {
-  /// Move the desired pose along the tool axis into the head until the
-  /// sensed force reaches f_engage (the impedance controllers).
-  kPoseOffset,
-  /// Keep the pose; ask for the force through Reference::O_F_d with
-  /// force_control on (the hybrid force-impedance controller).
-  kForceLoop,
-};
 
 struct TaskParams {
   EngageStrategy strategy = EngageStrategy::kPoseOffset;

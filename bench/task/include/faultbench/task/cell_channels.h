@@ -1,0 +1,28 @@
+// The contact channels of the unscrewing work cell and their contact areas:
+// facts of the cell that the case loader (body-area assignments), the trace
+// (f_<channel>_* columns) and the ISO/TS 15066 pressure checks read.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "faultbench/task/unscrewing_cell.h"
+
+namespace faultbench {
+
+/// Radius of the bit tip, m: whatever the bit touches (bench, plate, head,
+/// recess) is touched over a disc of this radius (PH2 bit, 2.5 mm).
+inline constexpr double kBitTipRadius_m = 0.0025;
+
+/// The cell's contact channels in trace order: the workbench ("bench", the
+/// work cell of sim), then "plate", "head", "recess", "human" (the
+/// unscrewing cell).
+const std::vector<std::string>& CellChannelNames();
+
+/// Contact area per channel, cm²: the palm on the drill housing
+/// (CellParams::hand_contact_area_cm2) for "human", the bit tip's disc
+/// (π kBitTipRadius_m²) for every other channel.
+std::map<std::string, double> ContactAreasCm2(const CellParams& cell);
+
+}  // namespace faultbench

@@ -1,0 +1,22 @@
+#include "faultbench/task/cell_channels.h"
+
+#include <numbers>
+
+namespace faultbench {
+
+const std::vector<std::string>& CellChannelNames() {
+  static const std::vector<std::string> names = {"bench", "plate", "head", "recess", "human"};
+  return names;
+}
+
+std::map<std::string, double> ContactAreasCm2(const CellParams& cell) {
+  constexpr double kCm2PerM2 = 1e4;
+  const double tip_cm2 = std::numbers::pi * kBitTipRadius_m * kBitTipRadius_m * kCm2PerM2;
+  std::map<std::string, double> areas;
+  for (const std::string& channel : CellChannelNames()) {
+    areas[channel] = channel == "human" ? cell.hand_contact_area_cm2 : tip_cm2;
+  }
+  return areas;
+}
+
+}  // namespace faultbench
