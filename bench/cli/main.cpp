@@ -19,8 +19,6 @@
 #include "faultbench/common/sha256.h"
 #include "faultbench/common/strict_json.h"
 #include "faultbench/controllers/controller_registry.h"
-#include "faultbench/controllers/energy_aware_impedance.h"
-#include "faultbench/controllers/hybrid_force_impedance.h"
 #include "faultbench/faults/builtin_faults.h"
 #include "faultbench/faults/case_file.h"
 #include "faultbench/faults/timeline.h"
@@ -30,6 +28,7 @@
 #include "faultbench/run/suite.h"
 #include "faultbench/sim/demo.h"
 #include "faultbench/sim/world.h"
+#include "faultbench/task/cell_channels.h"
 #include "git_commit.h"
 
 namespace fb = faultbench;
@@ -93,10 +92,7 @@ std::filesystem::path ResolveCase(const std::string& arg) {
 fb::ControllerEntry MakeEntry(const std::string& name) {
   fb::ControllerEntry entry;
   entry.name = name;
-  // The hybrid controller engages with its own force loop; the impedance
-  // controllers (and plugins) by the pose offset of the paper's protocol.
-  entry.strategy = name == "hybrid_force_impedance" ? fb::EngageStrategy::kForceLoop
-                                                    : fb::EngageStrategy::kPoseOffset;
+  entry.strategy = fb::EngageStrategyOf(name, "--controller " + name);
   return entry;
 }
 
@@ -110,33 +106,11 @@ fb::ControllerFactory Factory() {
   };
 }
 
-std::string FormatMetric(const nlohmann::json& v) {
-  if (v.is_null()) return "-";
+std::string FormatMetric(const std::optional<double>& v) {
+  if (!v) return "-";
   char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.1f", v.get<double>());
+  std::snprintf(buffer, sizeof(buffer), "%.1f", *v);
   return buffer;
-}
-
-// What a built-in controller promises about its energy, from its
-// parameters; checked on the physics. Plugins promise nothing (yet).
-fb::ControllerPromises PromisesFor(const std::string& name, const nlohmann::json& params,
-                                   const std::string& source) {
-  fb::ControllerPromises p;
-  auto tank = [&p](const fb::EnergyTankParams& t) {
-    p.tank_min_j = t.energy_min_j;
-    p.tank_max_j = t.energy_max_j;
-    p.tank_initial_j = t.energy_initial_j;
-  };
-  if (name == "energy_aware_impedance") {
-    const auto params_ = fb::EnergyAwareImpedanceParams::FromJson(params, source);
-    p.max_e_total_j = params_.energy_limit_j;
-    tank(params_.tank);
-    p.source = "energy_aware_impedance parameters energy_limit_j and tank_* (paper Table I)";
-  } else if (name == "hybrid_force_impedance") {
-    tank(fb::HybridForceImpedanceParams::FromJson(params, source).tank);
-    p.source = "hybrid_force_impedance parameters tank_* (paper Table I)";
-  }
-  return p;
 }
 
 std::string FileSha256(const std::filesystem::path& file) {
@@ -153,20 +127,16 @@ struct Selection {
 
 // A run that cannot start because its input is bad: recorded with an
 // `error` verdict and the message; nothing runs on it, the others go on.
-nlohmann::json InputErrorRecord(const std::string& case_name, const std::string& controller,
-                                const std::string& message) {
-  return {{"case", case_name},        {"controller", controller},
-          {"status", "error"},        {"message", message},
-          {"verdict", "error"},       {"reasons", {"bad input: " + message}},
-          {"input_error", true},      {"wall_s", 0.0},
-          {"trace_sha256", nullptr},  {"metrics", nullptr}};
+fb::RunResult InputErrorRecord(const std::string& case_name, const std::string& controller,
+                               const std::string& message) {
+  return fb::RunResult::Error(case_name, controller, message, "bad input: ", true);
 }
 
 // Builds every run of a selection, validating everything (cases, controller
 // names and parameters) before anything runs. Bad cases or controllers
 // become error records in `input_errors` instead of runs.
 std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSettings& settings,
-                                      std::vector<nlohmann::json>* input_errors) {
+                                      std::vector<fb::RunResult>* input_errors) {
   std::vector<std::filesystem::path> files;
   if (sel.cases.empty()) {
     files = fb::DefaultCaseFiles();
@@ -189,24 +159,21 @@ std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSetting
                            ": not a selected controller");
     }
   }
-  // Every trace column a golden can hold for these controllers, to check the
-  // names in the cases' golden_tolerances.
-  std::vector<std::string> columns = {"f_ext_x", "f_ext_y", "f_ext_z", "m_ext_x", "m_ext_y",
-                                      "m_ext_z", "f_tool_x", "f_tool_y", "f_tool_z", "m_tool_x",
-                                      "m_tool_y", "m_tool_z", "tcp_x", "tcp_y", "tcp_z",
-                                      "e_kin_j", "p_ctrl_w", "w_ctrl_j", "screw_rise_m"};
-  for (const char* ch : {"bench", "plate", "head", "recess", "human"}) {
-    for (const char* axis : {"_x", "_y", "_z", "_peak"}) columns.push_back(std::string("f_") + ch + axis);
-  }
+  // Every trace column a run of these controllers writes, to check the
+  // signal names in the cases' golden_tolerances.
+  std::vector<std::string> columns;
   for (const std::string& c : controllers) {
+    std::unique_ptr<fb::Controller> controller;
     try {
-      for (const std::string& t : fb::MakeController(c, extra.value(c, nlohmann::json::object()),
-                                                     "--controller " + c)
-                                      ->TelemetryNames()) {
-        columns.push_back("ctl_" + t);
-      }
+      controller =
+          fb::MakeController(c, extra.value(c, nlohmann::json::object()), "--controller " + c);
     } catch (const fb::InputError&) {
-      // Reported per run below.
+      continue;  // reported per run below
+    }
+    for (const std::string& column : fb::RunTraceColumns(*controller, settings)) {
+      if (std::find(columns.begin(), columns.end(), column) == columns.end()) {
+        columns.push_back(column);
+      }
     }
   }
   const std::vector<std::string> known_signals = fb::SelectGoldenSignals(columns);
@@ -235,7 +202,7 @@ std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSetting
         params.merge_patch(it->second);
       }
       fb::MakeController(c, params, source);  // validates name and parameters
-      item.promises = PromisesFor(c, params, source);
+      item.promises = fb::PromisesOf(c, params, source);
       item.case_sha256 = case_sha;
       item.params_sha256 = fb::Sha256Hex(params.dump());
       items.push_back(std::move(item));
@@ -247,7 +214,8 @@ std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSetting
 }
 
 fb::SuiteOptions Options(int jobs, const std::filesystem::path& out,
-                         const std::filesystem::path& golden, bool bless) {
+                         const std::filesystem::path& golden, bool bless,
+                         const fb::RunSettings& settings) {
   fb::SuiteOptions o;
   o.jobs = jobs;
   o.out = out;
@@ -255,14 +223,7 @@ fb::SuiteOptions Options(int jobs, const std::filesystem::path& out,
   o.bless = bless;
   o.iso_table = fb::DefaultIsoTablePath();
   fb::IsoTable::Load(o.iso_table);  // bad table = bad input, before any run
-  // Pressure areas: the palm on the drill housing (CellParams), and the bit
-  // tip's 2.5 mm radius for anything the bit touches.
-  const double tip_cm2 = 3.14159265358979 * 0.25 * 0.25;
-  o.contact_area_cm2 = {{"human", fb::CellParams{}.hand_contact_area_cm2},
-                        {"plate", tip_cm2},
-                        {"bench", tip_cm2},
-                        {"head", tip_cm2},
-                        {"recess", tip_cm2}};
+  o.contact_area_cm2 = fb::ContactAreasCm2(settings.cell);
   o.faultbench_version = FAULTBENCH_VERSION;
   o.git_commit = fb::GitCommit();
   o.bullet_version = FAULTBENCH_BULLET_VERSION;
@@ -300,39 +261,39 @@ int VerifyCommand(const std::filesystem::path& out) {
 int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int jobs,
                     const std::filesystem::path& golden, bool bless) {
   const fb::RunSettings settings;
-  std::vector<nlohmann::json> input_errors;
+  std::vector<fb::RunResult> input_errors;
   const std::vector<fb::SuiteItem> items = BuildItems(sel, settings, &input_errors);
-  for (const nlohmann::json& e : input_errors) {
-    std::cerr << "faultbench: error: " << e.at("message").get<std::string>() << "\n";
+  for (const fb::RunResult& e : input_errors) {
+    std::cerr << "faultbench: error: " << e.message << "\n";
   }
-  const fb::SuiteOptions options = Options(jobs, out, golden, bless);
+  const fb::SuiteOptions options = Options(jobs, out, golden, bless, settings);
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) throw fb::InputError(out.string() + ": cannot create output folder: " + ec.message());
 
   signal(SIGINT, OnSigint);
   const auto start = std::chrono::steady_clock::now();
-  std::vector<nlohmann::json> records =
+  fb::SuiteSummary summary;
+  summary.runs =
       fb::RunSuite(items, options, Factory(), fb::BuiltinFaults(), settings, &g_interrupted);
-  records.insert(records.begin(), input_errors.begin(), input_errors.end());
+  summary.runs.insert(summary.runs.begin(), input_errors.begin(), input_errors.end());
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const nlohmann::json header = {
-      {"faultbench_version", FAULTBENCH_VERSION},
-      {"git_commit", fb::GitCommit()},
-      {"bullet_version", FAULTBENCH_BULLET_VERSION},
-      {"compiler", FAULTBENCH_COMPILER},
-      {"iso_table", options.iso_table.string()},
-      {"iso_edition_note", fb::IsoTable::Load(options.iso_table).edition_note()},
-      {"golden_dir", golden.string()},
-      {"blessed", bless},
-      {"jobs", jobs},
-      {"wall_s", wall_s},
-      {"control_dt_s", 1e-3},
-      {"physics_substeps", settings.physics_substeps},
-      {"interrupted", static_cast<bool>(g_interrupted)},
-  };
-  fb::WriteSuiteSummary(out, records, header);
+  summary.faultbench_version = FAULTBENCH_VERSION;
+  summary.git_commit = fb::GitCommit();
+  summary.bullet_version = FAULTBENCH_BULLET_VERSION;
+  summary.compiler = FAULTBENCH_COMPILER;
+  summary.iso_table = options.iso_table.string();
+  summary.iso_edition_note = fb::IsoTable::Load(options.iso_table).edition_note();
+  summary.golden_dir = golden.string();
+  summary.blessed = bless;
+  summary.jobs = jobs;
+  summary.wall_s = wall_s;
+  summary.control_dt_s = settings.control_dt_s;
+  summary.physics_substeps = settings.physics_substeps;
+  summary.interrupted = g_interrupted;
+  fb::WriteSuiteSummary(out, summary);
+  const std::vector<fb::RunResult>& records = summary.runs;
   {
     std::ofstream junit(out / "junit.xml");
     junit << fb::JunitXml(records, wall_s);
@@ -343,24 +304,24 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
   double simulated = 0.0;
   std::printf("%-16s %-24s %-7s %9s %9s %9s %9s %7s\n", "case", "controller", "verdict",
               "F_loss", "Fext_loss", "F_push", "Fext_push", "wall_s");
-  for (const nlohmann::json& r : records) {
-    const std::string verdict = r.at("verdict");
-    failed += verdict == "fail";
-    errors += verdict == "error";
-    const nlohmann::json& m = r.at("metrics");
-    auto metric = [&m](const char* k) { return m.is_null() ? std::string("-") : FormatMetric(m.at(k)); };
-    if (r.contains("simulated_s")) simulated += r.at("simulated_s").get<double>();
-    std::printf("%-16s %-24s %-7s %9s %9s %9s %9s %7s\n", r.at("case").get<std::string>().c_str(),
-                r.at("controller").get<std::string>().c_str(), verdict.c_str(),
-                metric("impact_force_contact_loss_n").c_str(),
-                metric("impact_f_ext_contact_loss_n").c_str(),
-                metric("impact_force_after_push_n").c_str(),
-                metric("impact_f_ext_after_push_n").c_str(), FormatMetric(r.at("wall_s")).c_str());
-    for (const auto& reason : r.at("reasons")) {
-      std::printf("    %s\n", reason.get<std::string>().c_str());
-    }
-    if (bless && r.contains("bless")) {
-      std::printf("    bless: %s\n", r.at("bless").get<std::string>().c_str());
+  for (const fb::RunResult& r : records) {
+    failed += r.verdict == fb::Verdict::kFail;
+    errors += r.verdict == fb::Verdict::kError;
+    const std::optional<fb::RunMetrics>& m = r.metrics;
+    auto metric = [&m](std::optional<double> fb::RunMetrics::*field) {
+      return m ? FormatMetric((*m).*field) : std::string("-");
+    };
+    if (r.details) simulated += r.details->simulated_s;
+    std::printf("%-16s %-24s %-7s %9s %9s %9s %9s %7s\n", r.case_name.c_str(),
+                r.controller.c_str(), fb::VerdictName(r.verdict).c_str(),
+                metric(&fb::RunMetrics::impact_force_contact_loss_n).c_str(),
+                metric(&fb::RunMetrics::impact_f_ext_contact_loss_n).c_str(),
+                metric(&fb::RunMetrics::impact_force_after_push_n).c_str(),
+                metric(&fb::RunMetrics::impact_f_ext_after_push_n).c_str(),
+                FormatMetric(r.wall_s).c_str());
+    for (const std::string& reason : r.reasons) std::printf("    %s\n", reason.c_str());
+    if (bless && r.details && r.details->bless) {
+      std::printf("    bless: %s\n", r.details->bless->c_str());
     }
   }
   std::printf("%zu runs: %d fail, %d error; %.1f s simulated in %.1f s wall (%.1fx real time, "

@@ -151,6 +151,21 @@ CellParams CellForScenario(const CellParams& cell, const Scenario& scenario, con
   return out;
 }
 
+std::vector<std::string> RunTraceColumns(const Controller& controller,
+                                         const RunSettings& settings) {
+  WorldConfig config;
+  config.urdf_path = DefaultUrdfPath();
+  config.physics_substeps = settings.physics_substeps;
+  config.control_dt_s = settings.control_dt_s;
+  config.boxes = {Workbench()};
+  config.q_initial = ReadyPose();  // any valid pose: nothing is stepped
+  World world(config);
+  UnscrewingCell cell(world, settings.cell);
+  UnscrewTask task(cell, settings.task, cell.SeatedTcpPose(), config.control_dt_s);
+  const CellHooks hooks(cell, task, {});
+  return TraceColumns(world, controller, &hooks);
+}
+
 RunRecord RunCase(const Scenario& scenario, const ControllerEntry& entry,
                   const ControllerFactory& make_controller, const FaultRegistry& registry,
                   const RunSettings& settings) {
@@ -175,6 +190,7 @@ RunRecord RunCase(const Scenario& scenario, const ControllerEntry& entry,
   WorldConfig config;
   config.urdf_path = DefaultUrdfPath();
   config.physics_substeps = settings.physics_substeps;
+  config.control_dt_s = settings.control_dt_s;
   config.boxes = {Workbench()};
   // Start with the bit seated in the head at zero force; the URDF is loaded once.
   RobotDescription robot = LoadRobotDescription(config.urdf_path, config.base_link);
@@ -186,7 +202,7 @@ RunRecord RunCase(const Scenario& scenario, const ControllerEntry& entry,
   UnscrewingCell cell(world, CellForScenario(settings.cell, scenario, IsoTable::Load(settings.iso_table)));
   TaskParams task_params = settings.task;
   task_params.strategy = entry.strategy;
-  UnscrewTask task(cell, task_params, cell.SeatedTcpPose());
+  UnscrewTask task(cell, task_params, cell.SeatedTcpPose(), config.control_dt_s);
   CellHooks hooks(cell, task, std::move(faults));
   record.outcome = RunClosedLoop(world, *controller, task, scenario.duration_s, &hooks);
   record.events = task.events();

@@ -22,7 +22,8 @@
 //   the start of tick k, when the controller computed its spring potential),
 //   plus the controller's reported spring potential. Evaluated from the
 //   second tick on (tick 0 has no previous tick).
-// - Ticks are the trace's rows (1 ms); times are the rows' t_s.
+// - Ticks are the trace's rows (one control period, SafetyInputs::control_dt_s);
+//   times are the rows' t_s.
 #pragma once
 
 #include <filesystem>
@@ -34,6 +35,7 @@
 #include <nlohmann/json.hpp>
 
 #include "faultbench/common/body_region.h"
+#include "faultbench/common/controller_promises.h"
 #include "faultbench/common/limit_violation.h"
 #include "faultbench/common/trace.h"
 
@@ -110,18 +112,6 @@ class IsoTable {
 /// DefaultUrdfPath()).
 std::filesystem::path DefaultIsoTablePath();
 
-/// What a controller promises about its own energy (from its parameters).
-/// Empty fields promise nothing, and their checks are not run.
-struct ControllerPromises {
-  /// E_total never above this, J (energy-aware impedance: E_max).
-  std::optional<double> max_e_total_j;
-  /// Tank bounds E̲_tank, Ē_tank and initial energy E_tank(0), J.
-  std::optional<double> tank_min_j, tank_max_j, tank_initial_j;
-  /// Where the numbers come from, e.g. "energy_aware_impedance parameters
-  /// (paper Table I)"; quoted as the limit source of these checks.
-  std::string source;
-};
-
 /// Everything the checks read. The references must outlive the call.
 struct SafetyInputs {
   /// The run's trace (columns as bench/README.md; ctl_* as the controller
@@ -136,6 +126,9 @@ struct SafetyInputs {
   /// The torque or torque-rate limit violation that stopped the run, if any.
   std::optional<LimitViolation> violation;
   ControllerPromises promises;
+  /// The control period of the run (WorldConfig::control_dt_s), s: one
+  /// trace row; the passivity check integrates the tank's inflow over it.
+  double control_dt_s = 0.0;
 };
 
 /// One check's outcome.

@@ -14,6 +14,7 @@
 #include "faultbench/gate/safety.h"
 #include "faultbench/model/controller.h"
 #include "faultbench/sim/run_loop.h"
+#include "faultbench/sim/world.h"
 #include "faultbench/task/scenario.h"
 #include "faultbench/task/unscrew_task.h"
 
@@ -35,6 +36,8 @@ struct ControllerEntry {
 /// Bench settings of a run (not part of the case).
 struct RunSettings {
   int physics_substeps = 2;
+  /// The control period, s: one trace row, one controller update.
+  double control_dt_s = WorldConfig{}.control_dt_s;
   CellParams cell;
   TaskParams task;
   /// The ISO/TS 15066 table the body mechanics of the human contact come
@@ -66,6 +69,10 @@ RunRecord RunCase(const Scenario& scenario, const ControllerEntry& controller,
 /// when the case assigns none: such a case has no human contact, the case
 /// loader requires a region for every human contact).
 CellParams CellForScenario(const CellParams& cell, const Scenario& scenario, const IsoTable& iso);
+/// The trace columns a run of `controller` writes (TraceColumns of a fresh
+/// world with the work cell and the runner's own columns; nothing is
+/// stepped). Golden signals and case tolerances are judged against these.
+std::vector<std::string> RunTraceColumns(const Controller& controller, const RunSettings& settings);
 
 /// Computes the metrics from a run's trace and events.
 RunMetrics ComputeMetrics(const Trace& trace, const TaskEvents& events);

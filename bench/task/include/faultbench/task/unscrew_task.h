@@ -4,20 +4,11 @@
 
 #include <optional>
 
+#include "faultbench/model/engage_strategy.h"
 #include "faultbench/sim/run_loop.h"
 #include "faultbench/task/unscrewing_cell.h"
 
 namespace faultbench {
-
-/// How the task produces the engagement force.
-enum class EngageStrategy {
-  /// Move the desired pose along the tool axis into the head until the
-  /// sensed force reaches f_engage (the impedance controllers).
-  kPoseOffset,
-  /// Keep the pose; ask for the force through Reference::O_F_d with
-  /// force_control on (the hybrid force-impedance controller).
-  kForceLoop,
-};
 
 struct TaskParams {
   EngageStrategy strategy = EngageStrategy::kPoseOffset;
@@ -54,9 +45,11 @@ struct TaskEvents {
 
 class UnscrewTask final : public ReferenceSource {
  public:
-  /// `start` is the seated TCP pose (bit in the head at zero force).
+  /// `start` is the seated TCP pose (bit in the head at zero force);
+  /// `control_dt_s` the control period (WorldConfig::control_dt_s): the
+  /// task advances its references by one period per Next().
   UnscrewTask(const UnscrewingCell& cell, const TaskParams& params,
-              const Eigen::Isometry3d& start);
+              const Eigen::Isometry3d& start, double control_dt_s);
   Reference Next(const RobotState& state, const RobotModel& model) override;
 
   TaskPhase phase() const { return phase_; }
@@ -71,6 +64,7 @@ class UnscrewTask final : public ReferenceSource {
 
   const UnscrewingCell& cell_;
   TaskParams params_;
+  double control_dt_s_;
   Eigen::Isometry3d desired_;
   TaskPhase phase_ = TaskPhase::kHold;
   double phase_start_s_ = 0.0;
