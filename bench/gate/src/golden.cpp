@@ -13,11 +13,15 @@
 
 #include "faultbench/common/error.h"
 #include "faultbench/common/format.h"
+#include "faultbench/common/sha256.h"
 
 namespace faultbench {
 namespace {
 
-constexpr std::string_view kFormatTag = "# faultbench golden v1";
+// Line 1 of a golden: the tag and the SHA-256 of every byte after line 1.
+constexpr std::string_view kFormatTag = "# faultbench golden v2";
+constexpr std::string_view kChecksumKey = " sha256:";
+constexpr std::string_view kOldFormatTag = "# faultbench golden v1";
 
 bool StartsWith(std::string_view s, std::string_view prefix) {
   return s.substr(0, prefix.size()) == prefix;
@@ -308,6 +312,96 @@ std::string Clip(std::string_view s) {
   return s.size() <= 40 ? std::string(s) : std::string(s.substr(0, 40)) + "...";
 }
 
+// Length of the valid UTF-8 sequence at s[i] (1-4), or 0 if it is not one
+// (overlong forms, surrogates and code points over U+10FFFF are invalid).
+size_t Utf8SequenceLength(std::string_view s, size_t i) {
+  const auto b = [&](size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char c = b(i);
+  if (c < 0x80) return 1;
+  size_t n = 0;
+  unsigned int cp = 0;
+  if (c >= 0xC2 && c <= 0xDF) n = 2, cp = c & 0x1Fu;
+  else if (c >= 0xE0 && c <= 0xEF) n = 3, cp = c & 0x0Fu;
+  else if (c >= 0xF0 && c <= 0xF4) n = 4, cp = c & 0x07u;
+  else return 0;
+  if (i + n > s.size()) return 0;
+  for (size_t k = 1; k < n; ++k) {
+    if ((b(i + k) & 0xC0u) != 0x80u) return 0;
+    cp = (cp << 6) | (b(i + k) & 0x3Fu);
+  }
+  if ((n == 3 && cp < 0x800) || (n == 4 && (cp < 0x10000 || cp > 0x10FFFF))) return 0;
+  if (cp >= 0xD800 && cp <= 0xDFFF) return 0;
+  return n;
+}
+
+// `s` as valid UTF-8 without control characters: every invalid byte and
+// every control byte but tab is written as \xNN, so a message about a
+// corrupt file can always be stored in a JSON summary.
+std::string Printable(std::string_view s) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (size_t i = 0; i < s.size();) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    const size_t n = Utf8SequenceLength(s, i);
+    if (n == 0 || (n == 1 && ((c < 0x20 && c != '\t') || c == 0x7F))) {
+      out += "\\x";
+      out += kHex[c >> 4];
+      out += kHex[c & 0xFu];
+      ++i;
+    } else {
+      out.append(s.substr(i, n));
+      i += n;
+    }
+  }
+  return out;
+}
+
+// Typed fields of the header JSON. A wrong type, a fraction where an integer
+// is stored or a value out of range is a HeaderError naming the field.
+struct HeaderError {
+  std::string message;
+};
+
+const nlohmann::json& Field(const nlohmann::json& object, const char* key,
+                            const std::string& where) {
+  if (!object.is_object()) throw HeaderError{where + " is not a JSON object"};
+  const auto it = object.find(key);
+  if (it == object.end()) throw HeaderError{where + "/" + key + " is missing"};
+  return *it;
+}
+
+std::string ClippedDump(const nlohmann::json& value) {
+  if (value.is_structured()) return value.is_object() ? "an object" : "an array";
+  return Clip(value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+}
+
+std::string StringField(const nlohmann::json& object, const char* key, const std::string& where) {
+  const nlohmann::json& v = Field(object, key, where);
+  if (!v.is_string()) {
+    throw HeaderError{where + "/" + key + " = " + ClippedDump(v) + ": must be a string"};
+  }
+  return v.get<std::string>();
+}
+
+double FiniteField(const nlohmann::json& object, const char* key, const std::string& where) {
+  const nlohmann::json& v = Field(object, key, where);
+  if (!v.is_number() || !std::isfinite(v.get<double>())) {
+    throw HeaderError{where + "/" + key + " = " + ClippedDump(v) + ": must be a finite number"};
+  }
+  return v.get<double>();
+}
+
+// An integer in [lo, hi], written without a fraction or exponent.
+std::uint64_t IntegerField(const nlohmann::json& object, const char* key, const std::string& where,
+                           std::uint64_t lo, std::uint64_t hi) {
+  const nlohmann::json& v = Field(object, key, where);
+  if (!v.is_number_unsigned() || v.get<std::uint64_t>() < lo || v.get<std::uint64_t>() > hi) {
+    throw HeaderError{where + "/" + key + " = " + ClippedDump(v) + ": must be an integer in [" +
+                      std::to_string(lo) + ", " + std::to_string(hi) + "]"};
+  }
+  return v.get<std::uint64_t>();
+}
+
 std::string CsvHeader(const std::vector<GoldenSignal>& signals) {
   std::string h = "t_s";
   for (const GoldenSignal& s : signals) h += "," + s.name + "_min," + s.name + "_max";
@@ -494,9 +588,13 @@ GoldenComparison CompareToGolden(const Golden& golden, const Trace& trace,
     const Envelope e = MakeEnvelope(trace, trace.ColumnIndex(s.name), golden.window_ticks);
     FB_CHECK(e.min.size() == windows, "run has " << e.min.size() << " windows, golden " << windows);
     const size_t k = ShiftWindows(tol.shift_s, golden.window_s);
+    // The rounding allowance is the bench's own resolution for this
+    // tolerance, never the one written in the golden (a golden that claimed
+    // a huge resolution would otherwise widen every band).
+    const double resolution = GoldenResolution(tol);
     SeriesCheck lo, hi;
-    CheckSeries(e.min, s.min, tol, s.resolution, k, &lo);
-    CheckSeries(e.max, s.max, tol, s.resolution, k, &hi);
+    CheckSeries(e.min, s.min, tol, resolution, k, &lo);
+    CheckSeries(e.max, s.max, tol, resolution, k, &hi);
     if (lo.failed + hi.failed == 0) continue;
     size_t first = 0;
     if (lo.failed > 0 && hi.failed > 0) {
@@ -553,9 +651,7 @@ GoldenComparison CompareToGolden(const Golden& golden, const Trace& trace,
 }
 
 std::string GoldenToText(const Golden& g) {
-  std::string out;
-  out += kFormatTag;
-  out += "\n{\n";
+  std::string out = "{\n";
   const nlohmann::json meta = MetadataJson(g.metadata);
   for (const char* key : kMetadataKeys) {
     out += Quote(key) + ": " + meta.at(key).dump() + ",\n";
@@ -597,13 +693,13 @@ std::string GoldenToText(const Golden& g) {
     }
     out += '\n';
   }
-  return out;
+  return std::string(kFormatTag) + std::string(kChecksumKey) + Sha256Hex(out) + "\n" + out;
 }
 
 std::optional<Golden> ParseGolden(const std::string& text, const std::string& source,
                                   std::string* error) {
   auto failed = [&](const std::string& message) -> std::optional<Golden> {
-    if (error != nullptr) *error = source + ": " + message;
+    if (error != nullptr) *error = Printable(source + ": " + message);
     return std::nullopt;
   };
   bool complete = true;
@@ -615,10 +711,33 @@ std::optional<Golden> ParseGolden(const std::string& text, const std::string& so
                     ".gitattributes) (unparsable)");
     }
   }
-  if (lines.empty() || lines[0] != kFormatTag) {
-    return failed("line 1: expected '" + std::string(kFormatTag) + "', got '" +
-                  Clip(lines.empty() ? std::string_view() : lines[0]) +
+  const std::string_view tag_line = lines.empty() ? std::string_view() : lines[0];
+  if (tag_line == kOldFormatTag) {
+    return failed("line 1: format v1 (no checksum) is no longer read: re-bless it with "
+                  "`faultbench bless`");
+  }
+  if (!StartsWith(tag_line, kFormatTag)) {
+    return failed("line 1: expected '" + std::string(kFormatTag) + kChecksumKey.data() +
+                  "<sha256>', got '" + Clip(tag_line) +
                   "': not a faultbench golden file (unparsable)");
+  }
+  // The checksum covers every byte after line 1; a hand edit (or any bit
+  // flip) anywhere in the file fails here, before its content is trusted.
+  const std::string_view recorded = tag_line.substr(kFormatTag.size());
+  const std::string actual = Sha256Hex(std::string_view(text).substr(
+      std::min(text.size(), tag_line.size() + 1)));
+  const bool well_formed = StartsWith(recorded, kChecksumKey) &&
+                           recorded.size() == kChecksumKey.size() + 64 &&
+                           recorded.substr(kChecksumKey.size()).find_first_not_of(
+                               "0123456789abcdef") == std::string_view::npos;
+  if (!well_formed) {
+    return failed("edited or corrupt (checksum: line 1 should end in" + std::string(kChecksumKey) +
+                  " and 64 lower-case hex digits, got '" + Clip(recorded) + "'); re-bless");
+  }
+  if (recorded.substr(kChecksumKey.size()) != actual) {
+    return failed("edited or corrupt (checksum " +
+                  std::string(recorded.substr(kChecksumKey.size(), 12)) +
+                  "... in line 1, content " + actual.substr(0, 12) + "...); re-bless");
   }
   if (lines.size() < 2 || lines[1] != "{") {
     return failed("line 2: expected '{' opening the header JSON (unparsable)");
@@ -630,52 +749,89 @@ std::optional<Golden> ParseGolden(const std::string& text, const std::string& so
   for (size_t i = 1; i <= close; ++i) json_text.append(lines[i]).push_back('\n');
 
   Golden g;
+  const std::string where = "lines 2-" + std::to_string(close + 1) + ": header";
+  // Rows the file can hold: a header count above this is corrupt, and is
+  // rejected before anything is allocated for it.
+  const std::uint64_t max_rows = lines.size();
+  std::uint64_t windows = 0;
   try {
     const nlohmann::json h = nlohmann::json::parse(json_text);
     GoldenMetadata& m = g.metadata;
-    m.case_name = h.at("case_name").get<std::string>();
-    m.controller = h.at("controller").get<std::string>();
-    m.faultbench_version = h.at("faultbench_version").get<std::string>();
-    m.git_commit = h.at("git_commit").get<std::string>();
-    m.bullet_version = h.at("bullet_version").get<std::string>();
-    m.compiler = h.at("compiler").get<std::string>();
-    m.control_dt_s = h.at("control_dt_s").get<double>();
-    m.physics_substeps = h.at("physics_substeps").get<int>();
-    m.case_sha256 = h.at("case_sha256").get<std::string>();
-    m.controller_params_sha256 = h.at("controller_params_sha256").get<std::string>();
-    m.trace_rows = h.at("trace_rows").get<std::uint64_t>();
-    g.window_s = h.at("window_s").get<double>();
-    g.window_ticks = h.at("window_ticks").get<std::uint64_t>();
-    const std::uint64_t windows = h.at("windows").get<std::uint64_t>();
-    if (g.window_ticks == 0 || windows != (m.trace_rows + g.window_ticks - 1) / g.window_ticks ||
-        !(g.window_s > 0.0)) {
+    m.case_name = StringField(h, "case_name", where);
+    m.controller = StringField(h, "controller", where);
+    m.faultbench_version = StringField(h, "faultbench_version", where);
+    m.git_commit = StringField(h, "git_commit", where);
+    m.bullet_version = StringField(h, "bullet_version", where);
+    m.compiler = StringField(h, "compiler", where);
+    m.control_dt_s = FiniteField(h, "control_dt_s", where);
+    if (!(m.control_dt_s > 0.0)) {
+      throw HeaderError{where + "/control_dt_s = " + ClippedDump(h.at("control_dt_s")) +
+                        ": must be > 0"};
+    }
+    m.physics_substeps = static_cast<int>(IntegerField(h, "physics_substeps", where, 1, 1000000));
+    m.case_sha256 = StringField(h, "case_sha256", where);
+    m.controller_params_sha256 = StringField(h, "controller_params_sha256", where);
+    g.window_ticks = IntegerField(h, "window_ticks", where, 1, max_rows * 1000000);
+    // At most one row per window and one window per line of the file.
+    m.trace_rows = IntegerField(h, "trace_rows", where, 1, max_rows * g.window_ticks);
+    windows = IntegerField(h, "windows", where, 1, max_rows);
+    g.window_s = FiniteField(h, "window_s", where);
+    const std::uint64_t expected_windows =
+        m.trace_rows / g.window_ticks + (m.trace_rows % g.window_ticks != 0 ? 1 : 0);
+    if (windows != expected_windows) {
       return failed("header: windows = " + std::to_string(windows) +
                     ", window_ticks = " + std::to_string(g.window_ticks) + " and trace_rows = " +
                     std::to_string(m.trace_rows) + " do not agree (unparsable)");
     }
+    const double window_from_ticks = static_cast<double>(g.window_ticks) * m.control_dt_s;
+    if (!(std::abs(g.window_s - window_from_ticks) <= 1e-9 * window_from_ticks)) {
+      return failed("header: window_s = " + Short(g.window_s) + " is not window_ticks " +
+                    std::to_string(g.window_ticks) + " x control_dt_s " + Short(m.control_dt_s) +
+                    " (unparsable)");
+    }
     g.window_t_s.reserve(windows);
-    g.metrics = h.at("metrics");
-    g.metric_tolerances = h.at("metric_tolerances");
+    g.metrics = Field(h, "metrics", where);
+    g.metric_tolerances = Field(h, "metric_tolerances", where);
     if (!g.metrics.is_object() || !g.metric_tolerances.is_object()) {
       return failed("header: metrics and metric_tolerances must be objects (unparsable)");
     }
-    for (const nlohmann::json& js : h.at("signals")) {
+    for (const auto& [name, value] : g.metrics.items()) {
+      if (value.is_structured()) {
+        throw HeaderError{where + "/metrics/" + Clip(name) +
+                          ": must be a number, string, boolean or null"};
+      }
+    }
+    const nlohmann::json& signals = Field(h, "signals", where);
+    if (!signals.is_array()) throw HeaderError{where + "/signals: must be an array"};
+    std::set<std::string> names;
+    for (size_t i = 0; i < signals.size(); ++i) {
+      const nlohmann::json& js = signals[i];
+      const std::string at = where + "/signals/" + std::to_string(i);
       GoldenSignal s;
-      s.name = js.at("name").get<std::string>();
-      s.unit = js.at("unit").get<std::string>();
-      s.tolerance.abs = js.at("abs").get<double>();
-      s.tolerance.rel = js.at("rel").get<double>();
-      s.tolerance.shift_s = js.at("shift_s").get<double>();
-      s.resolution = js.at("resolution").get<double>();
+      s.name = StringField(js, "name", at);
+      if (!FamilyOf(s.name)) {
+        throw HeaderError{at + "/name = '" + Clip(s.name) + "': not a golden signal"};
+      }
+      if (!names.insert(s.name).second) {
+        throw HeaderError{at + "/name = '" + Clip(s.name) + "': listed twice"};
+      }
+      s.unit = StringField(js, "unit", at);
+      // Informational: the comparison takes tolerances and resolution from
+      // the bench and the case, never from the golden.
+      s.tolerance.abs = FiniteField(js, "abs", at);
+      s.tolerance.rel = FiniteField(js, "rel", at);
+      s.tolerance.shift_s = FiniteField(js, "shift_s", at);
+      s.resolution = FiniteField(js, "resolution", at);
       s.min.reserve(windows);
       s.max.reserve(windows);
       g.signals.push_back(std::move(s));
     }
+  } catch (const HeaderError& e) {
+    return failed(e.message + " (unparsable)");
   } catch (const nlohmann::json::exception& e) {
     return failed("lines 2-" + std::to_string(close + 1) + ": bad header JSON: " + e.what() +
                   " (unparsable)");
   }
-  const size_t windows = (g.metadata.trace_rows + g.window_ticks - 1) / g.window_ticks;
 
   // CSV header.
   const size_t header_line = close + 1;

@@ -9,11 +9,14 @@
 #include <cmath>
 #include <cstdint>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "faultbench/common/data_paths.h"
 #include "faultbench/common/error.h"
+#include "faultbench/common/sha256.h"
 #include "faultbench/gate/run_metrics.h"
 
 namespace faultbench {
@@ -126,6 +129,26 @@ std::string ReadText(const fs::path& p) {
 void WriteText(const fs::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::binary);
   out << text;
+}
+
+// `text` with line 1 replaced by the v2 tag and the SHA-256 of the rest,
+// computed here from the format's definition: what someone who edits a
+// golden and recomputes its checksum would write. The parser must still
+// reject every malformed content behind a valid checksum.
+std::string Reseal(const std::string& text) {
+  const size_t nl = text.find('\n');
+  const std::string body = nl == std::string::npos ? std::string() : text.substr(nl + 1);
+  return "# faultbench golden v2 sha256:" + Sha256Hex(body) + "\n" + body;
+}
+
+// True if `s` can be stored in a JSON summary (valid UTF-8).
+bool StorableInJson(const std::string& s) {
+  try {
+    (void)nlohmann::json(s).dump();
+    return true;
+  } catch (const nlohmann::json::exception&) {
+    return false;
+  }
 }
 
 const GoldenSignal& Signal(const Golden& g, const std::string& name) {
@@ -272,7 +295,7 @@ TEST(GoldenFile, RoundTripPassesAndIsDeterministic) {
   std::istringstream lines(first);
   std::string line;
   std::getline(lines, line);
-  EXPECT_EQ(line, "# faultbench golden v1");
+  EXPECT_EQ(line, "# faultbench golden v2 sha256:" + Sha256Hex(first.substr(first.find('\n') + 1)));
   std::getline(lines, line);
   EXPECT_EQ(line, "{");
   std::getline(lines, line);
@@ -537,8 +560,10 @@ class GoldenReadErrors : public ::testing::Test {
   std::string ReadError() {
     std::string error;
     EXPECT_FALSE(ReadGolden(path_, &error).has_value());
+    EXPECT_TRUE(StorableInJson(error)) << error;
     return error;
   }
+  void WriteSealed(const std::string& text) { WriteText(path_, Reseal(text)); }
   const ScratchDir scratch_{::testing::UnitTest::GetInstance()->current_test_info()->name()};
   fs::path path_;
   std::string text_;
@@ -555,21 +580,21 @@ TEST_F(GoldenReadErrors, TruncatedByWholeLines) {
   // Cut the last three rows.
   std::string cut = text_;
   for (int i = 0; i < 3; ++i) cut.resize(cut.rfind('\n', cut.size() - 2) + 1);
-  WriteText(path_, cut);
+  WriteSealed(cut);
   EXPECT_EQ(ReadError(), path_.string() + ": 1597 of the header's 1600 window rows: truncated");
 }
 
 TEST_F(GoldenReadErrors, TruncatedInsideTheLastRow) {
   const size_t last_row = text_.rfind('\n', text_.size() - 2) + 1;
-  WriteText(path_, text_.substr(0, last_row + 20));
+  WriteSealed(text_.substr(0, last_row + 20));
   EXPECT_THAT(ReadError(), HasSubstr(": short last row ("));
   EXPECT_THAT(ReadError(), HasSubstr(" fields): truncated"));
   // A cut that keeps every field but not the end of the line: the last
   // number may be cut short.
-  WriteText(path_, text_.substr(0, text_.size() - 2));
+  WriteSealed(text_.substr(0, text_.size() - 2));
   EXPECT_THAT(ReadError(), HasSubstr(": last row has no end of line: truncated"));
   // Cut inside the JSON header.
-  WriteText(path_, text_.substr(0, 300));
+  WriteSealed(text_.substr(0, 300));
   EXPECT_EQ(ReadError(), path_.string() + ": header JSON is not closed by a '}' line: truncated");
 }
 
@@ -582,7 +607,7 @@ TEST_F(GoldenReadErrors, GarbageInARowNamesLineAndColumn) {
   const size_t field_end = text_.find(',', field);
   std::string bad = text_;
   bad.replace(field, field_end - field, "garbage");
-  WriteText(path_, bad);
+  WriteSealed(bad);
   EXPECT_EQ(ReadError(), path_.string() + ": line " + std::to_string(line_no) +
                              ", column 2 (f_plate_peak_min): bad number 'garbage' (unparsable)");
 }
@@ -590,24 +615,23 @@ TEST_F(GoldenReadErrors, GarbageInARowNamesLineAndColumn) {
 TEST_F(GoldenReadErrors, BadTagAndBadJson) {
   WriteText(path_, "t_s,a_min,a_max\n0,1,2\n");
   EXPECT_EQ(ReadError(), path_.string() +
-                             ": line 1: expected '# faultbench golden v1', got "
+                             ": line 1: expected '# faultbench golden v2 sha256:<sha256>', got "
                              "'t_s,a_min,a_max': not a faultbench golden file "
                              "(unparsable)");
   std::string bad = text_;
   bad.replace(bad.find("\"case_name\": "), 13, "\"case_name\" ");
-  WriteText(path_, bad);
+  WriteSealed(bad);
   EXPECT_THAT(ReadError(), HasSubstr(": bad header JSON: "));
   bad = text_;
   bad.replace(bad.find("\"window_ticks\""), 14, "\"window_tix\"");
-  WriteText(path_, bad);
-  EXPECT_THAT(ReadError(), HasSubstr("bad header JSON: [json.exception.out_of_range.403] key "
-                                     "'window_ticks' not found"));
+  WriteSealed(bad);
+  EXPECT_THAT(ReadError(), HasSubstr(": header/window_ticks is missing (unparsable)"));
   bad = text_;
   bad.replace(bad.find("t_s,f_plate_peak_min"), 20, "t_s,f_plate_peak_MIN");
-  WriteText(path_, bad);
+  WriteSealed(bad);
   EXPECT_THAT(ReadError(), HasSubstr(": CSV column 2 is 'f_plate_peak_MIN', the signal list says "
                                      "'f_plate_peak_min' (unparsable)"));
-  WriteText(path_, text_ + text_.substr(text_.rfind('\n', text_.size() - 2) + 1));
+  WriteSealed(text_ + text_.substr(text_.rfind('\n', text_.size() - 2) + 1));
   EXPECT_THAT(ReadError(), HasSubstr(": more rows than the header's 1600 windows (unparsable)"));
 }
 
@@ -628,6 +652,162 @@ TEST_F(GoldenReadErrors, OverOneMebibyte) {
   EXPECT_EQ(ReadError(), path_.string() + ": golden file is " +
                              std::to_string(text_.size() + kGoldenMaxBytes) +
                              " bytes, over the 1048576-byte (1 MiB) limit");
+}
+
+// A header field replaced by `value` in the text (the first `"key": ...,` line).
+std::string WithHeaderField(const std::string& text, const std::string& key,
+                            const std::string& value) {
+  const std::string prefix = "\n\"" + key + "\": ";
+  const size_t at = text.find(prefix);
+  EXPECT_NE(at, std::string::npos) << key;
+  const size_t begin = at + prefix.size();
+  const size_t end = text.find(",\n", begin);
+  return text.substr(0, begin) + value + text.substr(end);
+}
+
+TEST_F(GoldenReadErrors, HandEditFailsTheChecksum) {
+  // One digit of the spike's window row changed, checksum left as it was.
+  std::string bad = text_;
+  const size_t row = bad.find("\n15.6,") + 1;
+  bad[row + 3] = bad[row + 3] == '9' ? '8' : '9';
+  WriteText(path_, bad);
+  const std::string recorded = text_.substr(text_.find("sha256:") + 7, 12);
+  const std::string content = Sha256Hex(bad.substr(bad.find('\n') + 1)).substr(0, 12);
+  EXPECT_EQ(ReadError(), path_.string() + ": edited or corrupt (checksum " + recorded +
+                             "... in line 1, content " + content + "...); re-bless");
+  // The checksum itself edited.
+  bad = text_;
+  bad.replace(bad.find("sha256:") + 7, 1, "Z");
+  WriteText(path_, bad);
+  EXPECT_THAT(ReadError(), HasSubstr(": edited or corrupt (checksum: line 1 should end in "
+                                     "sha256: and 64 lower-case hex digits, got ' sha256:Z"));
+  // A v1 file (no checksum).
+  WriteText(path_, "# faultbench golden v1" + text_.substr(text_.find('\n')));
+  EXPECT_EQ(ReadError(), path_.string() +
+                             ": line 1: format v1 (no checksum) is no longer read: re-bless it "
+                             "with `faultbench bless`");
+}
+
+TEST_F(GoldenReadErrors, NonUtf8ByteFailsWithAStorableMessage) {
+  std::string bad = text_;
+  bad.replace(bad.find("f171219affa8"), 1, "\xff");
+  // Unsealed: the checksum catches it.
+  WriteText(path_, bad);
+  EXPECT_THAT(ReadError(), HasSubstr(": edited or corrupt (checksum "));
+  // Sealed again: the JSON reader rejects it, and the message (which quotes
+  // the byte) is still valid UTF-8.
+  WriteSealed(bad);
+  const std::string error = ReadError();
+  EXPECT_THAT(error, HasSubstr(": bad header JSON: "));
+  EXPECT_THAT(error, HasSubstr("\\xff"));
+  // In a CSV field: a bad number, byte escaped.
+  bad = text_;
+  const size_t row = bad.find("\n15.6,") + 1;
+  bad.replace(row + 5, 1, "\xc3");
+  WriteSealed(bad);
+  EXPECT_THAT(ReadError(), HasSubstr("): bad number '"));
+  EXPECT_THAT(ReadError(), HasSubstr("\\xc3"));
+}
+
+TEST_F(GoldenReadErrors, HugeCountsFailBeforeAllocating) {
+  // Far more rows than the file can hold: no bad_alloc, a named field.
+  WriteSealed(WithHeaderField(WithHeaderField(text_, "trace_rows", "18446744073709551615"),
+                              "windows", "18446744073709551615"));
+  EXPECT_THAT(ReadError(), HasSubstr(": header/trace_rows = 18446744073709551615: must be an "
+                                     "integer in [1, "));
+  WriteSealed(WithHeaderField(text_, "windows", "4000000000000"));
+  EXPECT_THAT(ReadError(), HasSubstr(": header/windows = 4000000000000: must be an integer in [1, "));
+  WriteSealed(WithHeaderField(text_, "trace_rows", "-1"));
+  EXPECT_THAT(ReadError(), HasSubstr(": header/trace_rows = -1: must be an integer in [1, "));
+}
+
+TEST_F(GoldenReadErrors, IntegerFieldsAreNotTruncated) {
+  WriteSealed(WithHeaderField(text_, "physics_substeps", "2.9"));
+  EXPECT_THAT(ReadError(), HasSubstr(": header/physics_substeps = 2.9: must be an integer in "
+                                     "[1, 1000000] (unparsable)"));
+  WriteSealed(WithHeaderField(text_, "physics_substeps", "2.0"));
+  EXPECT_THAT(ReadError(), HasSubstr(": header/physics_substeps = 2.0: must be an integer"));
+  WriteSealed(WithHeaderField(text_, "window_ticks", "25.5"));
+  EXPECT_THAT(ReadError(), HasSubstr(": header/window_ticks = 25.5: must be an integer"));
+  WriteSealed(WithHeaderField(text_, "control_dt_s", "\"0.001\""));
+  EXPECT_THAT(ReadError(), HasSubstr(": header/control_dt_s = \"0.001\": must be a finite number"));
+  WriteSealed(WithHeaderField(text_, "window_s", "0.5"));
+  EXPECT_THAT(ReadError(), HasSubstr(": header: window_s = 0.5 is not window_ticks 25 x "
+                                     "control_dt_s 0.001 (unparsable)"));
+  WriteSealed(WithHeaderField(text_, "case_name", "7"));
+  EXPECT_THAT(ReadError(), HasSubstr(": header/case_name = 7: must be a string (unparsable)"));
+  std::string bad = text_;
+  bad.replace(bad.find("\"impact_force_contact_loss_n\": 27.0"), 35,
+              "\"impact_force_contact_loss_n\": [[[[27.0]]]]");
+  WriteSealed(bad);
+  EXPECT_THAT(ReadError(), HasSubstr(": header/metrics/impact_force_contact_loss_n: must be a "
+                                     "number, string, boolean or null (unparsable)"));
+}
+
+TEST(GoldenTrust, TheGoldensOwnResolutionAndTolerancesAreNotTrusted) {
+  // An all-zero golden that claims a resolution of 1e300 and abs 1e300 on
+  // every signal, with a valid checksum: it reads, and it must not pass.
+  const Trace trace = MakeTrace();
+  std::string text = GoldenToText(MakeGolden(trace, Metrics(), Meta(), kNoOverrides));
+  for (const char* key : {"\"resolution\": ", "\"abs\": "}) {
+    for (size_t at = text.find(key); at != std::string::npos; at = text.find(key, at + 1)) {
+      const size_t begin = at + std::string(key).size();
+      text.replace(begin, text.find_first_of(",}", begin) - begin, "1e300");
+    }
+  }
+  const size_t csv = text.find("\nt_s,") + 1;
+  const size_t rows = text.find('\n', csv) + 1;
+  std::string zeroed = text.substr(0, rows);
+  std::istringstream in(text.substr(rows));
+  for (std::string line; std::getline(in, line);) {
+    const size_t comma = line.find(',');
+    zeroed += line.substr(0, comma);
+    for (size_t c = comma; c != std::string::npos; c = line.find(',', c + 1)) zeroed += ",0";
+    zeroed += "\n";
+  }
+  std::string error;
+  const std::optional<Golden> g = ParseGolden(Reseal(zeroed), "zero.golden", &error);
+  ASSERT_TRUE(g.has_value()) << error;
+  ASSERT_DOUBLE_EQ(g->signals.front().resolution, 1e300);
+  const GoldenComparison c = CompareToGolden(*g, trace, Metrics(), Meta(), kNoOverrides);
+  EXPECT_FALSE(c.pass);
+  EXPECT_THAT(c.Summary(), HasSubstr("f_plate_peak: leaves its band first at t = 5 s"));
+  EXPECT_THAT(c.Summary(), HasSubstr("band ±1.005)"));  // the bench's 1 N + 0.005 N rounding
+}
+
+// Seeded random corruption of a shipped golden: every single-byte change and
+// every bit flip is a failed read (never a pass, never an exception), with a
+// message that names the file and can be stored in a JSON summary.
+TEST(GoldenTrust, RandomByteChangesAndBitFlipsOfAShippedGoldenAllFail) {
+  const fs::path shipped = DataFile("golden/nominal/cartesian_impedance.golden");
+  const std::string original = ReadText(shipped);
+  ASSERT_GT(original.size(), 1000u);
+  std::string error;
+  ASSERT_TRUE(ParseGolden(original, "shipped", &error).has_value()) << error;
+  std::mt19937_64 rng(20261216);
+  std::uniform_int_distribution<size_t> position(0, original.size() - 1);
+  std::uniform_int_distribution<int> byte(0, 255), bit(0, 7);
+  size_t checksum_failures = 0;
+  for (int i = 0; i < 240; ++i) {
+    std::string mutant = original;
+    const size_t at = position(rng);
+    if (i < 200) {
+      char c = original[at];
+      while (c == original[at]) c = static_cast<char>(byte(rng));
+      mutant[at] = c;
+    } else {
+      mutant[at] = static_cast<char>(mutant[at] ^ (1 << bit(rng)));
+    }
+    error.clear();
+    std::optional<Golden> read;
+    EXPECT_NO_THROW(read = ParseGolden(mutant, "mutant.golden", &error)) << "mutant " << i;
+    EXPECT_FALSE(read.has_value()) << "mutant " << i << " at byte " << at << " reads";
+    EXPECT_EQ(error.rfind("mutant.golden: ", 0), 0u) << error;
+    EXPECT_TRUE(StorableInJson(error)) << "mutant " << i;
+    checksum_failures += error.find("edited or corrupt") != std::string::npos;
+  }
+  // Only a change in the tag itself can fail another way.
+  EXPECT_GE(checksum_failures, 230u);
 }
 
 // ----------------------------------------------------------------- bless

@@ -4,7 +4,7 @@
 //
 // File format (text, `<golden_dir>/<case>/<controller>.golden`):
 //
-//   # faultbench golden v1
+//   # faultbench golden v2 sha256:<64 hex digits>
 //   {
 //   "case_name": "nominal",
 //   ...                               one key per line; "metrics" and
@@ -16,7 +16,10 @@
 //   t_s,tcp_x_min,tcp_x_max,...
 //   0,0.30689,0.30712,...
 //
-// Line 1 is the format tag. Then one JSON object (keys in fixed order, up to
+// Line 1 is the format tag and the SHA-256 of every byte after line 1: a
+// hand edit or a flipped bit anywhere fails the read ("edited or corrupt
+// (checksum ...); re-bless") before any content is trusted; v1 files (no
+// checksum) are not read. Then one JSON object (keys in fixed order, up to
 // the line that is exactly "}") with the metadata (GoldenMetadata), the
 // window (window_s, window_ticks, windows), the run's metrics, the metric
 // tolerances and the signal list with each signal's unit, tolerance and
@@ -194,10 +197,18 @@ GoldenComparison CompareToGolden(const Golden& golden, const Trace& trace,
 /// The file text of a golden (deterministic: same golden, same bytes).
 std::string GoldenToText(const Golden& golden);
 /// Parses golden text; `source` names it in messages. Returns empty and sets
-/// `*error` (if given) for a bad format tag, bad JSON or missing fields, a
-/// CSV header that does not match the signal list, a bad number (with line
-/// and column), fewer rows than the header's window count or a short last
-/// row ("truncated"), or extra rows.
+/// `*error` (if given; always valid UTF-8, other bytes written as \xNN) for a
+/// bad format tag, a checksum that does not match the content ("edited or
+/// corrupt (checksum ...); re-bless"), bad JSON, a missing field or one of
+/// the wrong type (integers — substeps, rows, windows — must be written as
+/// integers, 2.9 is not 2; numbers finite; metrics scalars; signal names
+/// golden signals, each once), counts that disagree or exceed what the file
+/// can hold (checked before anything is allocated), window_s that is not
+/// window_ticks × control_dt_s, a CSV header that does not match the signal
+/// list, a bad number (with line and column), fewer rows than the header's
+/// window count or a short last row ("truncated"), or extra rows. The
+/// tolerances and resolutions in the file are informational: CompareToGolden
+/// uses the bench's and the case's.
 std::optional<Golden> ParseGolden(const std::string& text, const std::string& source,
                                   std::string* error);
 
