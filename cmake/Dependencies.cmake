@@ -12,6 +12,9 @@ if(NOT BULLET_CFLAGS MATCHES "BT_USE_DOUBLE_PRECISION")
   message(FATAL_ERROR "bullet-float64.pc does not define BT_USE_DOUBLE_PRECISION")
 endif()
 
+# libseccomp: the system-call filter of each run's child (bench/run sandbox).
+pkg_check_modules(SECCOMP REQUIRED IMPORTED_TARGET libseccomp)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
 find_package(orocos_kdl REQUIRED)

@@ -4,4 +4,6 @@ faultbench_add_library(run
   SOURCES
     src/runner.cpp
     src/suite.cpp
-  PUBLIC faultbench::task faultbench::gate)
+    src/sandbox.cpp
+  PUBLIC faultbench::task faultbench::gate
+  PRIVATE PkgConfig::SECCOMP)

@@ -16,8 +16,10 @@ faultbench_add_test(controller_registry_test TIER unit SOURCES controller_regist
 faultbench_add_test(torque_rate_saturation_test TIER unit SOURCES torque_rate_saturation_test.cpp
                     LIBS ${FB_CTL_TEST_LIBS})
 
-# Broken plugins for the loader's error paths: one C99 source, four builds.
-set(FB_TEST_PLUGINS missing_symbol 1 wrong_abi 2 create_fails 3 nan_torque 4)
+# Broken plugins for the loader's error paths and hostile ones for the run
+# sandbox: one C99 source, seven builds.
+set(FB_TEST_PLUGINS missing_symbol 1 wrong_abi 2 create_fails 3 nan_torque 4
+    opens_socket 5 writes_outside 6 allocates 7)
 set(FB_TEST_PLUGIN_DEFINITIONS "")
 set(FB_TEST_PLUGIN_TARGETS "")
 while(FB_TEST_PLUGINS)

@@ -8,3 +8,13 @@ target_compile_definitions(gate_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:fault
   FAULTBENCH_NAN_PLUGIN="$<TARGET_FILE:fb_test_plugin_nan_torque>"
   FAULTBENCH_WRONG_ABI_PLUGIN="$<TARGET_FILE:fb_test_plugin_wrong_abi>")
 add_dependencies(gate_test faultbench fb_test_plugin_nan_torque fb_test_plugin_wrong_abi)
+
+# The run sandbox: a sandboxed child's limits, and hostile plugins end to end.
+faultbench_add_test(sandbox_test TIER e2e SOURCES sandbox_test.cpp
+  LIBS faultbench::run nlohmann_json::nlohmann_json TIMEOUT 900)
+target_compile_definitions(sandbox_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>"
+  FB_SOCKET_PLUGIN="$<TARGET_FILE:fb_test_plugin_opens_socket>"
+  FB_WRITES_OUTSIDE_PLUGIN="$<TARGET_FILE:fb_test_plugin_writes_outside>"
+  FB_ALLOCATES_PLUGIN="$<TARGET_FILE:fb_test_plugin_allocates>")
+add_dependencies(sandbox_test faultbench fb_test_plugin_opens_socket fb_test_plugin_writes_outside
+  fb_test_plugin_allocates)

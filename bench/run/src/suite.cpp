@@ -10,6 +10,7 @@
 #include <map>
 
 #include "faultbench/common/error.h"
+#include "faultbench/run/sandbox.h"
 
 namespace faultbench {
 namespace {
@@ -55,6 +56,7 @@ nlohmann::json ErrorRecord(const SuiteItem& item, const std::string& message) {
                            const FaultRegistry& faults, const RunSettings& settings) {
   int code = 0;
   try {
+    EnterRunSandbox(folder, options.golden_dir / item.scenario.name, options.bless);
     RunRecord record = RunCase(item.scenario, item.controller, make_controller, faults, settings);
     record.controller = item.controller_label;
     const std::string sha = record.outcome.trace.WriteCsv(folder / "trace.csv");
@@ -131,6 +133,7 @@ nlohmann::json EvaluateRun(const SuiteItem& item, const RunRecord& record,
     checks = report.checks;
     for (const std::string& n : report.notes) notes.push_back(n);
   }
+  for (const std::string& n : RunSandboxNotes()) notes.push_back(n);
   nlohmann::json checks_json = nlohmann::json::array();
   for (const CheckResult& c : checks) checks_json.push_back(c.ToJson());
   json["checks"] = checks_json;

@@ -5,10 +5,30 @@
  *   2 wrong_abi       — reports ABI version 999
  *   3 create_fails    — create returns NULL with a message
  *   4 nan_torque      — update returns NaN on joint 3 after the first tick
+ * Hostile plugins for the run sandbox (bench/run/include/faultbench/run/
+ * sandbox.h); each acts on its first update and reports what the system
+ * answered, as a plugin that checks its calls would:
+ *   5 opens_socket    — socket(AF_INET) and connect to 127.0.0.1:9
+ *   6 writes_outside  — creates the file named by $FB_TEST_PLUGIN_ESCAPE_FILE
+ *   7 allocates       — mallocs 64 MiB blocks without bound until one fails
+ * Where the call succeeds the plugin carries on with zero torques, so a
+ * missing sandbox shows as a run that does not end in its error.
  */
+/* POSIX (sockets, strerror, close) for the sandbox modes; C99 otherwise. */
+#define _POSIX_C_SOURCE 200809L
+
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+#if FB_TEST_PLUGIN_MODE >= 5
+#include <arpa/inet.h>
+#include <errno.h>
+#include <netinet/in.h>
+#include <stdio.h>
+#include <sys/socket.h>
+#include <unistd.h>
+#endif
 
 #include "faultbench/controllers/controller_abi.h"
 
@@ -72,6 +92,53 @@ EXPORT int fb_controller_reset(fb_controller* controller, const fb_robot_state* 
   return 0;
 }
 
+#if FB_TEST_PLUGIN_MODE >= 5
+/* Returns non-zero with a message when the system refused. */
+static int hostile_act(char* error, size_t error_size) {
+  char message[512];
+#if FB_TEST_PLUGIN_MODE == 5
+  struct sockaddr_in address;
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) {
+    snprintf(message, sizeof message, "socket(AF_INET): %s", strerror(errno));
+    write_message(message, error, error_size);
+    return 1;
+  }
+  memset(&address, 0, sizeof address);
+  address.sin_family = AF_INET;
+  address.sin_port = htons(9);
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  (void)connect(fd, (const struct sockaddr*)&address, sizeof address);
+  close(fd);
+  return 0;
+#elif FB_TEST_PLUGIN_MODE == 6
+  const char* path = getenv("FB_TEST_PLUGIN_ESCAPE_FILE");
+  FILE* file = fopen(path != NULL ? path : "/tmp/fb_test_plugin_escape.txt", "w");
+  if (file == NULL) {
+    snprintf(message, sizeof message, "fopen for writing: %s", strerror(errno));
+    write_message(message, error, error_size);
+    return 1;
+  }
+  fputs("escaped the run folder\n", file);
+  fclose(file);
+  return 0;
+#else
+  /* Blocks are leaked on purpose and never touched (no memory is used, only
+   * address space). 2^21 blocks of 64 MiB exceed any 64-bit address space. */
+  size_t blocks = 0;
+  while (blocks < ((size_t)1 << 21)) {
+    if (malloc((size_t)64 << 20) == NULL) {
+      snprintf(message, sizeof message, "malloc failed after %zu MiB", blocks * 64);
+      write_message(message, error, error_size);
+      return 1;
+    }
+    ++blocks;
+  }
+  return 0;
+#endif
+}
+#endif
+
 #if FB_TEST_PLUGIN_MODE != 1
 EXPORT int fb_controller_update(fb_controller* controller, const fb_robot_state* state,
                                 const fb_robot_model* model, const fb_reference* reference,
@@ -87,7 +154,11 @@ EXPORT int fb_controller_update(fb_controller* controller, const fb_robot_state*
     return 1;
   }
   for (i = 0; i < FB_NUM_JOINTS; ++i) tau_nm[i] = 0.0;
+#if FB_TEST_PLUGIN_MODE == 4
   if (controller->ticks > 0) tau_nm[3] = nan("");
+#elif FB_TEST_PLUGIN_MODE >= 5
+  if (controller->ticks == 0 && hostile_act(error, error_size) != 0) return 1;
+#endif
   telemetry[0] = (double)controller->ticks;
   controller->ticks += 1;
   return 0;
