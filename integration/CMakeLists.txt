@@ -4,3 +4,4 @@
 # end-to-end tier (the faultbench program, through its command line).
 add_subdirectory(physics)
 add_subdirectory(e2e)
+add_subdirectory(fuzz)
