@@ -2,7 +2,7 @@
 faultbench_add_test(cli_test TIER e2e SOURCES cli_test.cpp LIBS)
 target_compile_definitions(cli_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>")
 add_dependencies(cli_test faultbench)
-faultbench_add_test(gate_test TIER e2e SOURCES gate_test.cpp LIBS nlohmann_json::nlohmann_json
+faultbench_add_test(gate_test TIER e2e SOURCES gate_test.cpp LIBS nlohmann_json::nlohmann_json faultbench::common
   TIMEOUT 900)
 target_compile_definitions(gate_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>"
   FAULTBENCH_NAN_PLUGIN="$<TARGET_FILE:fb_test_plugin_nan_torque>"

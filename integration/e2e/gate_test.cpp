@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_process.h"
+#include "faultbench/common/sha256.h"
 
 namespace {
 
@@ -106,7 +107,14 @@ TEST(Gate, FreshGoldenPassesAndAForceScaledBy12Fails) {
   }
   ASSERT_EQ(columns.size(), 2u);
   in.close();
+  // As edited, the checksum in line 1 no longer matches: the run fails on it.
   std::ofstream(golden) << out.str();
+  EXPECT_NE(RunNominal(dir, "", 1).find("edited or corrupt (checksum "), std::string::npos);
+  // With the checksum recomputed, the comparison itself catches the change.
+  const std::string edited = out.str();
+  const std::string body = edited.substr(edited.find('\n') + 1);
+  std::ofstream(golden) << "# faultbench golden v2 sha256:" + faultbench::Sha256Hex(body) + "\n" +
+                               body;
   const std::string reasons = RunNominal(dir, "", 1);
   EXPECT_NE(reasons.find("f_tool_z"), std::string::npos) << reasons;
   EXPECT_NE(reasons.find("leaves its band first at t ="), std::string::npos) << reasons;
