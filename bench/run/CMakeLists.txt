@@ -5,5 +5,6 @@ faultbench_add_library(run
   SOURCES
     src/runner.cpp
     src/suite.cpp
+    src/sandbox.cpp
   PUBLIC faultbench::task faultbench::gate
-  PRIVATE faultbench::report)
+  PRIVATE faultbench::report PkgConfig::SECCOMP)

@@ -2,7 +2,7 @@
 faultbench_add_test(cli_test TIER e2e SOURCES cli_test.cpp LIBS)
 target_compile_definitions(cli_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>")
 add_dependencies(cli_test faultbench)
-faultbench_add_test(gate_test TIER e2e SOURCES gate_test.cpp LIBS nlohmann_json::nlohmann_json
+faultbench_add_test(gate_test TIER e2e SOURCES gate_test.cpp LIBS nlohmann_json::nlohmann_json faultbench::common
   TIMEOUT 900)
 target_compile_definitions(gate_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>"
   FAULTBENCH_NAN_PLUGIN="$<TARGET_FILE:fb_test_plugin_nan_torque>"
@@ -22,3 +22,13 @@ else()
   message(STATUS "report_browser_test not built: needs chromium and pdftotext "
                  "(ci/install-deps --tests)")
 endif()
+
+# The run sandbox: a sandboxed child's limits, and hostile plugins end to end.
+faultbench_add_test(sandbox_test TIER e2e SOURCES sandbox_test.cpp
+  LIBS faultbench::run nlohmann_json::nlohmann_json TIMEOUT 900)
+target_compile_definitions(sandbox_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>"
+  FB_SOCKET_PLUGIN="$<TARGET_FILE:fb_test_plugin_opens_socket>"
+  FB_WRITES_OUTSIDE_PLUGIN="$<TARGET_FILE:fb_test_plugin_writes_outside>"
+  FB_ALLOCATES_PLUGIN="$<TARGET_FILE:fb_test_plugin_allocates>")
+add_dependencies(sandbox_test faultbench fb_test_plugin_opens_socket fb_test_plugin_writes_outside
+  fb_test_plugin_allocates)

@@ -11,6 +11,7 @@
 
 #include "faultbench/common/error.h"
 #include "faultbench/report/plot_file.h"
+#include "faultbench/run/sandbox.h"
 
 namespace faultbench {
 namespace {
@@ -45,6 +46,7 @@ RunResult ErrorResult(const SuiteItem& item, const std::string& message) {
                            const FaultRegistry& faults, const RunSettings& settings) {
   int code = 0;
   try {
+    EnterRunSandbox(folder, options.golden_dir / item.scenario.name, options.bless);
     RunRecord record = RunCase(item.scenario, item.controller, make_controller, faults, settings);
     record.controller = item.controller_label;
     const std::string sha = record.outcome.trace.WriteCsv(folder / "trace.csv");
@@ -109,6 +111,7 @@ RunResult EvaluateRun(const SuiteItem& item, const RunRecord& record,
     details.checks = std::move(report.checks);
     details.notes = std::move(report.notes);
   }
+  for (const std::string& n : RunSandboxNotes()) details.notes.push_back(n);
   // Golden: compare, or write it when blessing.
   GoldenMetadata meta;
   meta.case_name = item.scenario.name;
