@@ -2,6 +2,11 @@
 # world: KDL against Bullet, the bench world, the run loop, controllers in
 # closed loop, faults in a real cell, the default suite's physics) and the
 # end-to-end tier (the faultbench program, through its command line).
-add_subdirectory(physics)
-add_subdirectory(e2e)
+# The sanitizer job (ci/sanitize, `asan` preset) runs the unit tier only and
+# turns the physics and end-to-end programs off, which halves its build.
+option(FAULTBENCH_BUILD_INTEGRATION_TESTS "Build the physics and end-to-end test programs" ON)
+if(FAULTBENCH_BUILD_INTEGRATION_TESTS)
+  add_subdirectory(physics)
+  add_subdirectory(e2e)
+endif()
 add_subdirectory(fuzz)

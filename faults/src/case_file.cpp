@@ -26,8 +26,12 @@ const std::vector<TaskPhase>& AllPhases() {
   return phases;
 }
 
+// A case name names a folder and golden files: bounded well below the 255
+// bytes a file name may have on Linux file systems.
+constexpr std::size_t kMaxCaseNameLength = 64;
+
 bool ValidCaseName(const std::string& name) {
-  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+  return !name.empty() && name.size() <= kMaxCaseNameLength && std::all_of(name.begin(), name.end(), [](char c) {
     return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
   });
 }
@@ -189,7 +193,10 @@ Scenario ScenarioFromJson(const json& doc, const std::filesystem::path& file,
   s.source = file;
   s.name = root.RequiredString("name", "non-empty string of [a-z0-9_]");
   if (!ValidCaseName(s.name)) {
-    ThrowBadValue(root.Location("name"), root.Get("name"), "must be a non-empty string of [a-z0-9_]");
+    ThrowBadValue(root.Location("name"), root.Get("name"),
+                  "must be a non-empty string of [a-z0-9_], at most " +
+                      std::to_string(kMaxCaseNameLength) +
+                      " characters (it names the run's folder and golden files)");
   }
   s.description = root.RequiredString("description", "string");
   s.duration_s = root.RequiredNumber("duration_s", Interval::OpenClosed(0.0, kMaxDuration_s), "s",

@@ -1,6 +1,7 @@
 #include "faultbench/faults/fault_params.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "faultbench/common/error.h"
 #include "faultbench/common/format.h"
@@ -16,7 +17,7 @@ Eigen::Vector3d FaultParamValues::Direction(const std::string& key) const {
   FB_CHECK(values_.contains(key) && values_.at(key).is_array(), "no direction parameter " << key);
   const nlohmann::json& v = values_.at(key);
   const Eigen::Vector3d d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
-  FB_CHECK(d.norm() > 0.0, "zero direction " << key);
+  FB_CHECK(d.norm() > 0.0 && std::isfinite(d.norm()), "zero or overflowing direction " << key);
   return d.normalized();
 }
 
@@ -43,14 +44,20 @@ FaultParamValues ValidateParams(const nlohmann::json& params, const std::vector<
       case FaultParamSpec::Kind::kDirection: {
         const nlohmann::json& v = reader.Get(spec.key);
         const std::string allowed =
-            "must be a non-zero 3-vector of numbers [x, y, z] (" + spec.unit + ")";
+            "must be a non-zero 3-vector of numbers [x, y, z] with a finite length (" + spec.unit +
+            ")";
         const bool shape = v.is_array() && v.size() == 3 &&
                            std::all_of(v.begin(), v.end(), [](const nlohmann::json& c) {
                              return c.is_number();
                            });
         if (!shape) ThrowBadValue(reader.Location(spec.key), v, allowed);
         const Eigen::Vector3d d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
-        if (!(d.norm() > 0.0)) ThrowBadValue(reader.Location(spec.key), v, allowed);
+        // A length that overflows (e.g. [0, 6e200, 8e200]) would normalise to
+        // [0, 0, 0]: a push in no direction. Rejected like a zero vector.
+        const double length = d.norm();
+        if (!(length > 0.0) || !std::isfinite(length)) {
+          ThrowBadValue(reader.Location(spec.key), v, allowed);
+        }
         out.values_[spec.key] = v;
         break;
       }

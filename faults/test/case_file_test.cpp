@@ -186,7 +186,7 @@ TEST(CaseFile, WrongTypes) {
   doc["faults"][3]["params"] = {{"direction", {0, 1}}};
   EXPECT_EQ(LoadError(doc),
             "x.json: /faults/3/params/direction = [0,1]: must be a non-zero 3-vector of numbers "
-            "[x, y, z] (base frame, normalised)");
+            "[x, y, z] with a finite length (base frame, normalised)");
   doc = ValidCase();
   doc["faults"][3]["trigger"]["phase"] = 4;
   EXPECT_EQ(LoadError(doc),
@@ -274,7 +274,12 @@ TEST(CaseFile, OutOfRangeValues) {
   doc["faults"][3]["params"] = {{"direction", {0, 0, 0}}};
   EXPECT_EQ(LoadError(doc),
             "x.json: /faults/3/params/direction = [0,0,0]: must be a non-zero 3-vector of numbers "
-            "[x, y, z] (base frame, normalised)");
+            "[x, y, z] with a finite length (base frame, normalised)");
+  // Issue 10: a length that overflows would normalise to [0, 0, 0].
+  doc["faults"][3]["params"] = {{"direction", {0, 6e200, 8e200}}};
+  EXPECT_EQ(LoadError(doc),
+            "x.json: /faults/3/params/direction = [0,6e+200,8e+200]: must be a non-zero "
+            "3-vector of numbers [x, y, z] with a finite length (base frame, normalised)");
   doc["faults"][3]["params"] = {{"force_limit_n", 301}};
   EXPECT_EQ(LoadError(doc),
             "x.json: /faults/3/params/force_limit_n = 301: must be in (0, 300] (N)");
@@ -307,12 +312,21 @@ TEST(CaseFile, OutOfRangeValues) {
 }
 
 TEST(CaseFile, NameMustBeLowerCaseIdentifier) {
-  for (const char* bad : {"", "Broken", "broken-shaft", "a b"}) {
+  const std::string too_long(65, 'a');
+  for (const std::string& bad : {std::string(""), std::string("Broken"),
+                                 std::string("broken-shaft"), std::string("a b"), too_long}) {
     json doc = ValidCase();
     doc["name"] = bad;
-    EXPECT_EQ(LoadError(doc), "x.json: /name = \"" + std::string(bad) +
-                                  "\": must be a non-empty string of [a-z0-9_]");
+    const std::string error = LoadError(doc);
+    EXPECT_EQ(error.rfind("x.json: /name = \"", 0), 0u) << error;
+    EXPECT_NE(error.find("\": must be a non-empty string of [a-z0-9_], at most 64 characters "
+                         "(it names the run's folder and golden files)"),
+              std::string::npos)
+        << error;
   }
+  json doc = ValidCase();
+  doc["name"] = std::string(64, 'a');  // the longest name is fine
+  EXPECT_NO_THROW(ParseScenario(doc.dump(), "x.json", BuiltinFaults(), CellParams{}, TaskParams{}));
 }
 
 TEST(CaseFile, BodyRegionNumberOutOfRange) {
