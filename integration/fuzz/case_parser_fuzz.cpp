@@ -1,6 +1,7 @@
 // Fuzz target: the case-file parser (ParseScenario) on arbitrary bytes.
 // Accepted: a Scenario whose faults the registry can make, or an InputError naming the file with a valid UTF-8
 // message. Anything else is a finding.
+#include <cmath>
 #include <exception>
 #include <string>
 
@@ -20,9 +21,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // it is not a valid case file, and a case name becomes a folder name and
     // a label (under 256 bytes).
     if (text.find('\0') != std::string::npos) faultbench::fuzz::Finding("accepted a NUL byte");
-    if (scenario.name.size() >= 256) {
+    if (scenario.name.size() > 64) {
       faultbench::fuzz::Finding("accepted a case name of " + std::to_string(scenario.name.size()) +
                                 " bytes");
+    }
+    // An accepted direction has a finite, non-zero length: [0, 6e200, 8e200]
+    // overflows and would normalise to [0, 0, 0], a push in no direction.
+    for (const faultbench::FaultSpec& spec : scenario.faults) {
+      const auto it = spec.params.find("direction");
+      if (it == spec.params.end() || !it->is_array() || it->size() != 3) continue;
+      double sum = 0.0;
+      for (const auto& c : *it) sum += c.is_number() ? c.get<double>() * c.get<double>() : NAN;
+      if (!(sum > 0.0) || !std::isfinite(sum)) {
+        faultbench::fuzz::Finding("accepted a direction of length sqrt(" + std::to_string(sum) + ")");
+      }
     }
     // What the runner does next with an accepted case: make its faults.
     for (const faultbench::FaultSpec& spec : scenario.faults) {
