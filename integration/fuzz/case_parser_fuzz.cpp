@@ -31,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const auto it = spec.params.find("direction");
       if (it == spec.params.end() || !it->is_array() || it->size() != 3) continue;
       double sum = 0.0;
-      for (const auto& c : *it) sum += c.is_number() ? c.get<double>() * c.get<double>() : NAN;
+      for (const auto& c : *it) sum += c.is_number() ? c.get<double>() * c.get<double>() : std::nan("");
       if (!(sum > 0.0) || !std::isfinite(sum)) {
         faultbench::fuzz::Finding("accepted a direction of length sqrt(" + std::to_string(sum) + ")");
       }
