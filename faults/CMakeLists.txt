@@ -8,6 +8,7 @@ faultbench_add_library(faults
     src/builtin_faults.cpp
     src/case_file.cpp
     src/fault_params.cpp
+    src/hand_on_plate.cpp
     src/human_push.cpp
     src/lateral_slip.cpp
     src/stripped_head.cpp

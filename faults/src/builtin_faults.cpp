@@ -2,6 +2,7 @@
 
 #include "faultbench/faults/bit_slip.h"
 #include "faultbench/faults/broken_shaft.h"
+#include "faultbench/faults/hand_on_plate.h"
 #include "faultbench/faults/human_push.h"
 #include "faultbench/faults/stripped_head.h"
 
@@ -14,6 +15,7 @@ const std::vector<FaultType>& BuiltinFaultTypes() {
       StrippedHeadType(),
       BitSlipType(),
       HumanPushType(),
+      HandOnPlateType(),
   };
   return types;
 }

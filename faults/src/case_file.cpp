@@ -143,7 +143,8 @@ Trigger ReadTrigger(const json& value, const std::string& location, double durat
 // person's body in contact with the robot (its channel below) needs an
 // ISO/TS 15066 area for that channel in body_regions.
 void RequireHumanContactRegions(const Scenario& s, const std::string& file) {
-  static const std::map<std::string, std::string> kHumanContactChannel = {{"human_push", "human"}};
+  static const std::map<std::string, std::string> kHumanContactChannel = {
+      {"human_push", "human"}, {"hand_on_plate", "hand_plate"}};
   for (const FaultSpec& spec : s.faults) {
     const auto it = kHumanContactChannel.find(spec.type);
     if (it == kHumanContactChannel.end()) continue;
@@ -156,6 +157,17 @@ void RequireHumanContactRegions(const Scenario& s, const std::string& file) {
                      "\", and every human contact must be judged against an ISO/TS 15066 body "
                      "area: give \"body_regions\": {\"" + channel +
                      "\": <integer in [1, 29]>} (e.g. 22 = palm, 15 = forearm muscle)");
+  }
+  // Channel hand_plate exists only with a body part on the plate: its region
+  // without a hand_on_plate fault would judge a contact that cannot happen.
+  const bool plate_region = std::any_of(s.regions.begin(), s.regions.end(),
+                                        [](const RegionAssignment& r) { return r.channel == "hand_plate"; });
+  const bool plate_fault = std::any_of(s.faults.begin(), s.faults.end(),
+                                       [](const FaultSpec& f) { return f.type == "hand_on_plate"; });
+  if (plate_region && !plate_fault) {
+    throw InputError(file + ": /body_regions/hand_plate: channel \"hand_plate\" is the body part "
+                     "resting on the plate, which only a fault of type \"hand_on_plate\" places; "
+                     "add one to /faults or remove /body_regions/hand_plate");
   }
 }
 

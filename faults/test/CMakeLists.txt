@@ -6,3 +6,4 @@ faultbench_add_test(schema_test TIER unit SOURCES schema_test.cpp LIBS faultbenc
 faultbench_add_test(registry_test TIER unit SOURCES registry_test.cpp LIBS faultbench::faults)
 faultbench_add_test(timeline_test TIER unit SOURCES timeline_test.cpp LIBS faultbench::faults)
 faultbench_add_test(human_region_test TIER unit SOURCES human_region_test.cpp LIBS faultbench::faults)
+faultbench_add_test(hand_plate_region_test TIER unit SOURCES hand_plate_region_test.cpp LIBS faultbench::faults)

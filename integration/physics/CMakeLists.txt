@@ -13,3 +13,5 @@ faultbench_add_test(human_hand_test TIER physics SOURCES human_hand_test.cpp
   LIBS faultbench::task faultbench::gate)
 faultbench_add_test(cell_channels_test TIER physics SOURCES cell_channels_test.cpp
   LIBS faultbench::run faultbench::controllers)
+faultbench_add_test(falling_tool_on_hand_test TIER physics SOURCES falling_tool_on_hand_test.cpp
+  LIBS faultbench::run faultbench::controllers faultbench::faults TIMEOUT 300)

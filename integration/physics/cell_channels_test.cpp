@@ -23,7 +23,28 @@ TEST(CellChannels, AreTheChannelsOfAWorldWithTheCell) {
   UnscrewingCell cell(world, CellParams{});
   std::vector<std::string> names;
   for (const ContactChannel& channel : world.channels()) names.push_back(channel.name);
+  EXPECT_EQ(names, CellChannelNames(CellParams{}));
+  // Every channel but the optional resting hand, in the full list's order.
+  std::vector<std::string> always = CellChannelNames();
+  always.pop_back();
+  EXPECT_EQ(names, always);
+  EXPECT_EQ(CellChannelNames().back(), "hand_plate");
+}
+
+TEST(CellChannels, AnEnabledRestingHandAddsChannelHandPlateLast) {
+  WorldConfig config;
+  config.urdf_path = DefaultUrdfPath();
+  config.boxes = {Workbench()};
+  config.q_initial = ReadyPose();
+  World world(config);
+  CellParams params;
+  params.plate_hand.enabled = true;
+  UnscrewingCell cell(world, params);
+  std::vector<std::string> names;
+  for (const ContactChannel& channel : world.channels()) names.push_back(channel.name);
+  EXPECT_EQ(names, CellChannelNames(params));
   EXPECT_EQ(names, CellChannelNames());
+  EXPECT_FALSE(cell.hand_on_plate());
 }
 
 TEST(CellChannels, ContactAreasArePalmAndBitTip) {
@@ -33,7 +54,7 @@ TEST(CellChannels, ContactAreasArePalmAndBitTip) {
   ASSERT_EQ(areas.size(), CellChannelNames().size());
   EXPECT_EQ(areas.at("human"), 7.5);
   // A 2.5 mm radius disc: π · 0.25² cm².
-  for (const char* ch : {"bench", "plate", "head", "recess"}) {
+  for (const char* ch : {"bench", "plate", "head", "recess", "hand_plate"}) {
     EXPECT_NEAR(areas.at(ch), 0.19634954084936207, 1e-15) << ch;
   }
 }
@@ -43,7 +64,7 @@ TEST(RunTraceColumns, AreTheColumnsOfARealRun) {
   for (const std::string& name : BuiltinControllerNames()) {
     const auto controller = MakeController(name, nlohmann::json(), "t");
     const std::vector<std::string> columns = RunTraceColumns(*controller, settings);
-    for (const std::string& ch : CellChannelNames()) {
+    for (const std::string& ch : CellChannelNames(settings.cell)) {
       EXPECT_NE(std::find(columns.begin(), columns.end(), "f_" + ch + "_peak"), columns.end())
           << name << " " << ch;
     }

@@ -144,9 +144,17 @@ RunMetrics ComputeMetrics(const Trace& t, const TaskEvents& events) {
 CellParams CellForScenario(const CellParams& cell, const Scenario& scenario, const IsoTable& iso) {
   CellParams out = cell;
   for (const RegionAssignment& region : scenario.regions) {
-    if (region.channel != "human") continue;
     const BodyAreaLimits& area = iso.Area(region.area_number);
-    out.hand_body = {area.area_number, area.effective_mass_kg, area.spring_constant_n_per_m};
+    const BodyMechanics body{area.area_number, area.effective_mass_kg,
+                             area.spring_constant_n_per_m};
+    if (region.channel == "human") out.hand_body = body;
+    if (region.channel == "hand_plate") {
+      // The body part resting on the plate exists (channel hand_plate) only
+      // in a case that gives it a body region; the loader requires a
+      // hand_on_plate fault there to place it.
+      out.plate_hand.enabled = true;
+      out.plate_hand.body = body;
+    }
   }
   return out;
 }

@@ -5,7 +5,17 @@
 namespace faultbench {
 
 const std::vector<std::string>& CellChannelNames() {
-  static const std::vector<std::string> names = {"bench", "plate", "head", "recess", "human"};
+  static const std::vector<std::string> names = {"bench", "plate", "head",
+                                                 "recess", "human", "hand_plate"};
+  return names;
+}
+
+std::vector<std::string> CellChannelNames(const CellParams& cell) {
+  std::vector<std::string> names;
+  for (const std::string& channel : CellChannelNames()) {
+    if (channel == "hand_plate" && !cell.plate_hand.enabled) continue;
+    names.push_back(channel);
+  }
   return names;
 }
 

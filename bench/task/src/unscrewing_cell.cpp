@@ -172,6 +172,45 @@ class HumanHand final : public ToolForceModel {
   double push_start_s_ = 0.0, arm_force_n_ = 0.0;
 };
 
+// The body part resting on the plate (RestingHand): the tissue spring of its
+// body region between the bit tip and the plate, acting at the tip.
+class PlateHand final : public ToolForceModel {
+ public:
+  PlateHand(const CellParams& params, double plate_top_z_m)
+      : params_(params), plate_top_z_m_(plate_top_z_m) {}
+  std::string name() const override { return "hand_plate"; }
+  void Place(double thickness_m, double radius_m) {
+    FB_CHECK(thickness_m > 0.0 && radius_m > 0.0,
+             "hand on plate: thickness " << thickness_m << " m, radius " << radius_m << " m");
+    thickness_m_ = thickness_m;
+    radius_m_ = radius_m;
+    placed_ = true;
+  }
+  bool placed() const { return placed_; }
+
+  AppliedForce Compute(const PhysicsWorld& physics, int tool, double) override {
+    AppliedForce out;
+    if (!placed_) return out;
+    const Eigen::Vector3d tip = physics.FramePose("tcp").translation();
+    const Eigen::Vector2d offset =
+        tip.head<2>() - Eigen::Vector2d(params_.screw_x_m, params_.screw_y_m);
+    const double depth_m = plate_top_z_m_ + thickness_m_ - tip.z();
+    if (offset.norm() > radius_m_ || depth_m <= 0.0) return out;
+    const double depth_rate = -physics.PointVelocity(tool, tip).z();
+    const double f = std::max(0.0, params_.plate_hand.body.spring_constant_n_per_m * depth_m +
+                                       params_.hand_damping_n_s_per_m * depth_rate);
+    out.point_m = tip;
+    out.force_n = Eigen::Vector3d(0.0, 0.0, f);
+    return out;
+  }
+
+ private:
+  CellParams params_;
+  double plate_top_z_m_;
+  double thickness_m_ = 0.0, radius_m_ = 0.0;
+  bool placed_ = false;
+};
+
 UnscrewingCell::UnscrewingCell(World& world, const CellParams& params)
     : world_(world), params_(params) {
   screw_.actual_length_m = params.planned_length_m;
@@ -194,6 +233,10 @@ UnscrewingCell::UnscrewingCell(World& world, const CellParams& params)
   recess_ = static_cast<RecessModel*>(&world.AddToolForceModel(std::make_unique<RecessModel>(*this)));
   hand_ = static_cast<HumanHand*>(&world.AddToolForceModel(std::make_unique<HumanHand>(
       params, world.config().control_dt_s / world.config().physics_substeps)));
+  if (params.plate_hand.enabled) {
+    plate_hand_ = static_cast<PlateHand*>(
+        &world.AddToolForceModel(std::make_unique<PlateHand>(params, plate_top_z_m())));
+  }
 }
 
 UnscrewingCell::~UnscrewingCell() = default;
@@ -236,6 +279,14 @@ void UnscrewingCell::Update(double dt_s) {
 }
 
 void UnscrewingCell::StartPush(const HandPush& push) { hand_->Start(push); }
+
+void UnscrewingCell::PlaceHandOnPlate(double thickness_m, double radius_m) {
+  FB_CHECK(plate_hand_ != nullptr,
+           "PlaceHandOnPlate: the cell was built without plate_hand.enabled (channel hand_plate)");
+  plate_hand_->Place(thickness_m, radius_m);
+}
+
+bool UnscrewingCell::hand_on_plate() const { return plate_hand_ != nullptr && plate_hand_->placed(); }
 
 bool UnscrewingCell::hand_active() const {
   const HandPhase phase = hand_->phase();

@@ -67,7 +67,9 @@ RunRecord RunCase(const Scenario& scenario, const ControllerEntry& controller,
 /// `cell` with the hand's body mechanics (effective mass, spring constant)
 /// of the ISO/TS 15066 area the case assigns to channel "human" (unchanged
 /// when the case assigns none: such a case has no human contact, the case
-/// loader requires a region for every human contact).
+/// loader requires a region for every human contact), and with the body
+/// part resting on the plate (CellParams::plate_hand) enabled, of the area
+/// the case assigns to channel "hand_plate", when it assigns one.
 CellParams CellForScenario(const CellParams& cell, const Scenario& scenario, const IsoTable& iso);
 /// The trace columns a run of `controller` writes (TraceColumns of a fresh
 /// world with the work cell and the runner's own columns; nothing is

@@ -62,6 +62,24 @@ enum class HandPhase : int { kIdle = 0, kPushing = 1, kHolding = 2, kReleasing =
 /// The number the trace column hand_phase holds for `phase`.
 inline double HandPhaseValue(HandPhase phase) { return static_cast<double>(static_cast<int>(phase)); }
 
+/// A body part resting on the screw plate under the tool's path (channel
+/// "hand_plate"; faults/src/hand_on_plate.cpp places it): a slab of soft
+/// tissue lying on the plate, its top a given thickness above the plate top
+/// over a horizontal disc of a given radius around the screw axis
+/// (UnscrewingCell::PlaceHandOnPlate). Backed by the
+/// rigid plate, the body part cannot move away from the tool, so its
+/// effective mass does not enter the contact: the tool's bit tip meets the
+/// tissue spring of the region, F = max(0, k δ + c δ̇) upwards while the tip
+/// is δ below the top (c = CellParams::hand_damping_n_s_per_m). Present
+/// only when enabled (a case assigns channel "hand_plate" a body region);
+/// it acts only after PlaceHandOnPlate().
+struct RestingHand {
+  bool enabled = false;
+  /// Mechanics of the body area on the plate (ISO/TS 15066 Table A.3); the
+  /// run sets it from the case's body region of channel "hand_plate".
+  BodyMechanics body;
+};
+
 /// Fixed parameters of the cell (defaults documented in bench/README.md).
 struct CellParams {
   // --- screw plate (an aluminium fixture block on the bench) ---
@@ -104,6 +122,8 @@ struct CellParams {
   /// the flange-frame point below.
   double housing_radius_m = 0.03;
   Eigen::Vector3d housing_point_in_flange_m = Eigen::Vector3d(0.0, 0.0, 0.09);
+  // --- a second body part: resting on the plate (off unless enabled) ---
+  RestingHand plate_hand;
 };
 
 /// Mutable state of the screw.
@@ -162,6 +182,7 @@ struct HandPush {
 };
 
 class HumanHand;
+class PlateHand;
 class RecessModel;
 
 /// The cell's objects in a World, and its per-tick update (thread model,
@@ -207,6 +228,12 @@ class UnscrewingCell {
   /// vector.
   void SetSlipForce(const Eigen::Vector3d& force_n) { slip_force_n_ = force_n; }
   const Eigen::Vector3d& slip_force() const { return slip_force_n_; }
+  /// Lays the body part of CellParams::plate_hand on the plate now, `thickness_m`
+  /// thick over `radius_m` around the screw axis (the cell must have been
+  /// built with plate_hand.enabled).
+  void PlaceHandOnPlate(double thickness_m, double radius_m);
+  /// True once PlaceHandOnPlate() was called.
+  bool hand_on_plate() const;
   /// Starts a push of the human hand now.
   void StartPush(const HandPush& push);
   /// True while the hand is pushing, holding or withdrawing.
@@ -231,6 +258,7 @@ class UnscrewingCell {
   int head_channel_ = -1;
   RecessModel* recess_ = nullptr;
   HumanHand* hand_ = nullptr;
+  PlateHand* plate_hand_ = nullptr;
 };
 
 }  // namespace faultbench
