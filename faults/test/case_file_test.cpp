@@ -53,15 +53,18 @@ TEST(CaseFile, PhaseTriggerDelayDefaultsToZeroAndEveryPhaseNameWorks) {
 
 TEST(CaseFile, ShippedCasesLoadInSuiteOrder) {
   const std::vector<std::filesystem::path> files = DefaultCaseFiles();
-  const std::vector<std::string> names = {"nominal",  "broken_shaft", "stripped_head",
-                                          "bit_slip", "human_push",   "paper_protocol"};
+  const std::vector<std::string> names = {"nominal",        "broken_shaft", "stripped_head",
+                                          "bit_slip",       "human_push",   "paper_protocol",
+                                          "falling_tool_on_hand"};
   ASSERT_EQ(files.size(), names.size());
   for (std::size_t i = 0; i < files.size(); ++i) {
     SCOPED_TRACE(files[i].string());
     EXPECT_EQ(files[i].filename(), names[i] + ".json");
     const Scenario s = LoadScenario(files[i], BuiltinFaults(), CellParams{}, TaskParams{});
     EXPECT_EQ(s.name, names[i]);
-    EXPECT_EQ(s.duration_s, 40.0);
+    // The hazard cases are kept short (suite wall time): 22 s covers the
+    // fall after the contact loss at about 15.6 s.
+    EXPECT_EQ(s.duration_s, names[i] == "falling_tool_on_hand" ? 22.0 : 40.0);
     EXPECT_FALSE(s.description.empty());
   }
 }
@@ -139,7 +142,7 @@ TEST(CaseFile, UnknownBodyRegionChannel) {
   json doc = ValidCase();
   doc["body_regions"]["hand"] = 22;
   EXPECT_EQ(LoadError(doc),
-            "x.json: /body_regions/hand = 22: unknown key; allowed: bench, plate, head, recess, human");
+            "x.json: /body_regions/hand = 22: unknown key; allowed: bench, plate, head, recess, human, hand_plate");
 }
 
 TEST(CaseFile, UnknownControllerName) {
@@ -208,7 +211,7 @@ TEST(CaseFile, WrongTypes) {
   doc["faults"][0]["type"] = 1;
   EXPECT_EQ(LoadError(doc),
             "x.json: /faults/0/type = 1: must be a string (fault type, one of broken_shaft, "
-            "stripped_head, bit_slip, human_push)");
+            "stripped_head, bit_slip, human_push, hand_on_plate)");
   doc = ValidCase();
   doc["body_regions"] = 22;
   EXPECT_EQ(LoadError(doc),
@@ -346,7 +349,7 @@ TEST(CaseFile, MissingRequiredKeys) {
   doc["faults"][0].erase("type");
   EXPECT_EQ(LoadError(doc),
             "x.json: /faults/0/type: missing; required (fault type, one of broken_shaft, "
-            "stripped_head, bit_slip, human_push)");
+            "stripped_head, bit_slip, human_push, hand_on_plate)");
   doc = ValidCase();
   doc["faults"][0].erase("trigger");
   EXPECT_EQ(LoadError(doc),
@@ -423,7 +426,7 @@ TEST(CaseFile, UnknownFaultTypeNamesTheKnownTypes) {
   doc["faults"][2]["type"] = "bit_slipped";
   EXPECT_EQ(LoadError(doc),
             "x.json: /faults/2/type = \"bit_slipped\": unknown fault type; known: broken_shaft, "
-            "stripped_head, bit_slip, human_push");
+            "stripped_head, bit_slip, human_push, hand_on_plate");
 }
 
 TEST(CaseFile, BadJsonNamesFileAndPosition) {
