@@ -55,8 +55,17 @@ const json& FaultBranch(const json& schema, const std::string& type) {
   return empty;
 }
 
+// ValidCase() plus the body part on the plate (fault hand_on_plate and its
+// channel's body region, which require each other).
+json SchemaCase() {
+  json doc = ValidCase();
+  doc["faults"].push_back({{"type", "hand_on_plate"}, {"trigger", {{"screw_rise_mm", 14}}}});
+  doc["body_regions"]["hand_plate"] = 19;
+  return doc;
+}
+
 int FaultIndex(const std::string& type) {
-  const json doc = ValidCase();
+  const json doc = SchemaCase();
   for (std::size_t i = 0; i < doc["faults"].size(); ++i) {
     if (doc["faults"][i]["type"] == type) return static_cast<int>(i);
   }
@@ -194,7 +203,7 @@ TEST(Schema, ParamsOfEveryTypeAgreeInKeysDefaultsAndBounds) {
     const int fault = FaultIndex(type.type);
     ASSERT_GE(fault, 0);
     // Every schema property with its schema default is accepted.
-    json doc = ValidCase();
+    json doc = SchemaCase();
     doc["faults"][fault]["params"] = json::object();
     for (const auto& [key, property] : params["properties"].items()) {
       doc["faults"][fault]["params"][key] = property["default"];
@@ -212,7 +221,7 @@ TEST(Schema, ParamsOfEveryTypeAgreeInKeysDefaultsAndBounds) {
       EXPECT_EQ(property["default"], spec.default_value);
       if (spec.kind == FaultParamSpec::Kind::kNumber) {
         EXPECT_EQ(property["type"], "number");
-        CheckBound(ValidCase(), fault, spec.key, property, spec.range);
+        CheckBound(SchemaCase(), fault, spec.key, property, spec.range);
       } else {
         EXPECT_EQ(property["type"], "array");
         EXPECT_EQ(property["minItems"], 3);
@@ -233,12 +242,12 @@ TEST(Schema, BodyRegionsAgree) {
   EXPECT_EQ(channels, expected);  // json objects iterate in sorted order
   for (const std::string& channel : channels) {
     for (const json& number : {area["minimum"], area["maximum"]}) {
-      json doc = ValidCase();
-      doc["body_regions"][channel] = number;  // channel "human" stays assigned
+      json doc = SchemaCase();
+      doc["body_regions"][channel] = number;  // channels "human", "hand_plate" stay assigned
       EXPECT_NO_THROW(Parse(doc.dump())) << channel << " " << number;
     }
-    json doc = ValidCase();
-    doc["body_regions"] = {{channel, area["maximum"].get<int>() + 1}};
+    json doc = SchemaCase();
+    doc["body_regions"][channel] = area["maximum"].get<int>() + 1;
     EXPECT_NE(LoadError(doc), "no error");
   }
   json doc = ValidCase();
