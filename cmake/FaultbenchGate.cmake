@@ -1,12 +1,23 @@
 # faultbench_add_gate_tests(CONTROLLER <plugin target or .so path> GOLDEN <dir>
-#                           [CASES <name or file>...] [PREFIX <test name prefix>])
+#                           [CASES <name or file>...] [PREFIX <test name prefix>]
+#                           [TIMEOUT <seconds>])
 # Adds one CTest test per case that runs `faultbench run` for the controller
 # against the goldens in GOLDEN and fails on any verdict but pass. CASES
 # defaults to the shipped default suite (faults/cases/default_suite.txt, the
 # list faultbench's DefaultCaseFiles() reads). Bless the goldens once with
 # `faultbench bless --controller ... --golden <dir>` and commit them.
+# Each test has a CTest TIMEOUT (default 900 s; the bench's own per-run limit,
+# --run-timeout, is 300 s) and runs with GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA
+# (faultbench sets it itself too; see bench/README.md "Determinism").
 function(faultbench_add_gate_tests)
-  cmake_parse_arguments(ARG "" "CONTROLLER;GOLDEN;PREFIX" "CASES" ${ARGN})
+  cmake_parse_arguments(ARG "" "CONTROLLER;GOLDEN;PREFIX;TIMEOUT" "CASES" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 900)
+  endif()
+  if(NOT ARG_TIMEOUT MATCHES "^[1-9][0-9]*$")
+    message(FATAL_ERROR "faultbench_add_gate_tests: TIMEOUT '${ARG_TIMEOUT}' must be a whole "
+                        "number of seconds > 0")
+  endif()
   if(NOT ARG_CONTROLLER OR NOT ARG_GOLDEN)
     message(FATAL_ERROR "faultbench_add_gate_tests: CONTROLLER and GOLDEN are required")
   endif()
@@ -41,5 +52,8 @@ function(faultbench_add_gate_tests)
     add_test(NAME ${ARG_PREFIX}${name}
              COMMAND faultbench::cli run --case ${case} --controller ${controller}
                      --golden ${ARG_GOLDEN} --out ${CMAKE_CURRENT_BINARY_DIR}/faultbench/${name})
+    set_tests_properties(${ARG_PREFIX}${name} PROPERTIES
+      TIMEOUT ${ARG_TIMEOUT}
+      ENVIRONMENT "GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA")
   endforeach()
 endfunction()

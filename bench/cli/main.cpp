@@ -1,8 +1,18 @@
 // faultbench command-line tool: a thin main over the library. It is the one
 // place that composes the core with the built-in controllers and faults.
-// Exit codes: 0 all pass, 1 some verdict failed, 2 bad input or usage,
-// 3 internal error.
+// Exit codes: 0 all pass, 1 some verdict failed, 2 bad input or usage (also:
+// the output folder is in use by another faultbench), 3 internal error, I/O
+// failure (disk full, permission; with the system's reason) or a suite stopped
+// by SIGINT, SIGTERM or SIGHUP (its summary.json and junit.xml are written).
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
 
 #include <algorithm>
 #include <chrono>
@@ -10,6 +20,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
@@ -40,8 +51,99 @@ constexpr int kExitFail = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitInternal = 3;
 
-volatile bool g_interrupted = false;
-void OnSigint(int) { g_interrupted = true; }
+// The signal that stopped the suite (SIGINT, SIGTERM or SIGHUP), 0 if none.
+volatile std::sig_atomic_t g_stop_signal = 0;
+void OnStopSignal(int signal_number) { g_stop_signal = signal_number; }
+
+// SIGINT, SIGTERM and SIGHUP stop the suite the same way. No SA_RESTART, so
+// that the suite's wait for its children returns at once (EINTR).
+void InstallStopHandlers() {
+  struct sigaction action {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = 0;
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    if (::sigaction(sig, &action, nullptr) != 0) {
+      throw fb::IoError(std::string("sigaction: ") + std::strerror(errno));
+    }
+  }
+}
+
+// The libm code path the traces are bit-identical with: glibc picks its math
+// routines by CPU features at start-up; without AVX2 and FMA every x86-64
+// machine takes the same one.
+constexpr const char* kHwcapsTunable = "glibc.cpu.hwcaps=-AVX2,-FMA";
+constexpr const char* kReexecGuard = "FAULTBENCH_TUNABLES_REEXEC";
+
+// GLIBC_TUNABLES with kHwcapsTunable as its glibc.cpu.hwcaps setting (other
+// tunables of the caller kept, any other hwcaps setting replaced).
+std::string PinnedTunables(const char* current) {
+  std::string out;
+  std::string list = current != nullptr ? current : "";
+  size_t start = 0;
+  while (start <= list.size() && !list.empty()) {
+    const size_t colon = list.find(':', start);
+    const std::string item = list.substr(start, colon == std::string::npos ? std::string::npos
+                                                                            : colon - start);
+    if (!item.empty() && !item.starts_with("glibc.cpu.hwcaps=")) out += item + ":";
+    if (colon == std::string::npos) break;
+    start = colon + 1;
+  }
+  return out + kHwcapsTunable;
+}
+
+// Makes sure the process runs with kHwcapsTunable: if GLIBC_TUNABLES does not
+// hold it, sets it and re-executes /proc/self/exe once (the tunable is read
+// by the dynamic loader, before main). A second time without it means the
+// loader ignored it: exit 3 rather than run with another libm code path.
+void EnsureDeterministicLibm(char** argv) {
+  const char* current = std::getenv("GLIBC_TUNABLES");
+  const std::string pinned = PinnedTunables(current);
+  if (current != nullptr && pinned == current) {
+    ::unsetenv(kReexecGuard);
+    return;
+  }
+  if (std::getenv(kReexecGuard) != nullptr) {
+    std::fprintf(stderr,
+                 "faultbench: internal error: re-executed with GLIBC_TUNABLES=%s but it reads "
+                 "'%s'; the traces would not be bit-identical\n",
+                 pinned.c_str(), current != nullptr ? current : "");
+    std::exit(kExitInternal);
+  }
+  ::setenv("GLIBC_TUNABLES", pinned.c_str(), 1);
+  ::setenv(kReexecGuard, "1", 1);
+  ::execv("/proc/self/exe", argv);
+  std::fprintf(stderr, "faultbench: internal error: cannot re-execute /proc/self/exe with "
+                       "GLIBC_TUNABLES=%s: %s\n", pinned.c_str(), std::strerror(errno));
+  std::exit(kExitInternal);
+}
+
+// Holds an exclusive flock on OUT/.faultbench.lock for the life of the
+// process (released by the kernel when it ends, however it ends). A second
+// bench on the same folder is bad usage: exit 2 naming the holder's pid.
+void LockOutputFolder(const std::filesystem::path& out) {
+  const std::filesystem::path lock = out / ".faultbench.lock";
+  const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw fb::IoError(lock.string() + ": cannot open: " + std::strerror(errno));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    if (error != EWOULDBLOCK) {
+      throw fb::IoError(lock.string() + ": cannot lock: " + std::strerror(error));
+    }
+    char buffer[32] = {};
+    const ssize_t n = ::pread(fd, buffer, sizeof(buffer) - 1, 0);
+    std::string pid = n > 0 ? std::string(buffer, static_cast<size_t>(n)) : "unknown";
+    while (!pid.empty() && (pid.back() == '\n' || pid.back() == ' ')) pid.pop_back();
+    throw fb::InputError("--out " + out.string() + ": in use by another faultbench (pid " + pid +
+                         ", holding " + lock.string() + "); give another --out or wait for it");
+  }
+  const std::string pid = std::to_string(::getpid()) + "\n";
+  if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) !=
+                                     static_cast<ssize_t>(pid.size())) {
+    throw fb::IoError(lock.string() + ": cannot write: " + std::strerror(errno));
+  }
+  // fd stays open (and locked) until the process ends.
+}
 
 int RunDemoCommand(const fb::DemoOptions& options, const std::filesystem::path& out) {
   const auto start = std::chrono::steady_clock::now();
@@ -100,6 +202,47 @@ std::string ControllerLabel(const std::string& name) {
   return name.ends_with(".so") ? std::filesystem::path(name).stem().string() : name;
 }
 
+// A --controller argument: a built-in name, a plugin path, or NAME=PATH.so
+// (a plugin with an explicit label).
+struct ControllerArg {
+  std::string name;   // built-in name or plugin path
+  std::string label;  // folder and golden name
+};
+
+ControllerArg ParseControllerArg(const std::string& arg) {
+  const size_t eq = arg.find('=');
+  if (eq == std::string::npos) return {arg, ControllerLabel(arg)};
+  const std::string label = arg.substr(0, eq), path = arg.substr(eq + 1);
+  const bool label_ok =
+      !label.empty() && label.size() <= 64 &&
+      std::all_of(label.begin(), label.end(), [](char c) {
+        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+               c == '_' || c == '-';
+      });
+  if (!label_ok || !path.ends_with(".so")) {
+    throw fb::InputError("--controller " + arg +
+                         ": NAME=PATH needs a NAME of 1 to 64 characters [A-Za-z0-9_-] and a "
+                         "PATH ending in .so");
+  }
+  return {path, label};
+}
+
+// Two runs must never share an output folder or a golden: rejects two
+// controllers with the same label and two case files with the same case name.
+void RejectDuplicateLabels(const std::vector<ControllerArg>& controllers) {
+  for (size_t i = 0; i < controllers.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      if (controllers[i].label == controllers[j].label) {
+        throw fb::InputError("--controller " + controllers[j].name + " and --controller " +
+                             controllers[i].name + " both have the label \"" +
+                             controllers[i].label +
+                             "\": their runs would share one output folder and one golden; "
+                             "label them with --controller NAME=PATH.so");
+      }
+    }
+  }
+}
+
 fb::ControllerFactory Factory() {
   return [](const std::string& name, const nlohmann::json& params, const std::string& source) {
     return fb::MakeController(name, params, source);
@@ -151,10 +294,16 @@ std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSetting
                            ": / must be an object {\"<controller>\": {parameters}}");
     }
   }
-  std::vector<std::string> controllers =
-      sel.controllers.empty() ? fb::BuiltinControllerNames() : sel.controllers;
+  std::vector<ControllerArg> controllers;
+  if (sel.controllers.empty()) {
+    for (const std::string& c : fb::BuiltinControllerNames()) controllers.push_back({c, c});
+  } else {
+    for (const std::string& c : sel.controllers) controllers.push_back(ParseControllerArg(c));
+  }
+  RejectDuplicateLabels(controllers);
   for (auto it = extra.begin(); it != extra.end(); ++it) {
-    if (std::find(controllers.begin(), controllers.end(), it.key()) == controllers.end()) {
+    if (std::none_of(controllers.begin(), controllers.end(),
+                     [&](const ControllerArg& c) { return c.name == it.key(); })) {
       throw fb::InputError(sel.params_file.string() + ": /" + it.key() +
                            ": not a selected controller");
     }
@@ -162,7 +311,8 @@ std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSetting
   // Every trace column a run of these controllers writes, to check the
   // signal names in the cases' golden_tolerances.
   std::vector<std::string> columns;
-  for (const std::string& c : controllers) {
+  for (const ControllerArg& arg : controllers) {
+    const std::string& c = arg.name;
     std::unique_ptr<fb::Controller> controller;
     try {
       controller =
@@ -178,23 +328,31 @@ std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSetting
   }
   const std::vector<std::string> known_signals = fb::SelectGoldenSignals(columns);
   std::vector<fb::SuiteItem> items;
+  std::map<std::string, std::filesystem::path> case_files;  // case name -> its file
   for (const auto& f : files) {
     fb::Scenario s;
     try {
       s = fb::LoadScenario(f, fb::BuiltinFaults(), settings.cell, settings.task);
       fb::ValidateToleranceOverrides(s.golden_tolerances, known_signals, f.string() + ": ");
     } catch (const fb::InputError& e) {
-      for (const std::string& c : controllers) {
-        input_errors->push_back(InputErrorRecord(f.stem().string(), ControllerLabel(c), e.what()));
+      for (const ControllerArg& c : controllers) {
+        input_errors->push_back(InputErrorRecord(f.stem().string(), c.label, e.what()));
       }
       continue;
     }
+    if (const auto [it, added] = case_files.emplace(s.name, f); !added) {
+      throw fb::InputError(f.string() + ": /name: \"" + s.name + "\" is also the name of " +
+                           it->second.string() +
+                           "; two cases with one name would share one output folder and one "
+                           "golden (each case needs its own name)");
+    }
     const std::string case_sha = FileSha256(f);
-    for (const std::string& c : controllers) try {
+    for (const ControllerArg& arg : controllers) try {
+      const std::string& c = arg.name;
       fb::SuiteItem item;
       item.scenario = s;
       item.controller = MakeEntry(c);
-      item.controller_label = ControllerLabel(c);
+      item.controller_label = arg.label;
       if (extra.contains(c)) item.controller.params = extra[c];
       nlohmann::json params = item.controller.params;
       const std::string source = s.source.string() + ": /controller_overrides/" + c;
@@ -207,17 +365,24 @@ std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSetting
       item.params_sha256 = fb::Sha256Hex(params.dump());
       items.push_back(std::move(item));
     } catch (const fb::InputError& e) {
-      input_errors->push_back(InputErrorRecord(s.name, ControllerLabel(c), e.what()));
+      input_errors->push_back(InputErrorRecord(s.name, arg.label, e.what()));
     }
   }
   return items;
 }
 
+std::string GlibcTunables() {
+  const char* value = std::getenv("GLIBC_TUNABLES");
+  return value != nullptr ? value : "";
+}
+
 fb::SuiteOptions Options(int jobs, const std::filesystem::path& out,
                          const std::filesystem::path& golden, bool bless,
-                         const fb::RunSettings& settings) {
+                         const fb::RunSettings& settings,
+                         double run_timeout_s = fb::kDefaultRunTimeout_s) {
   fb::SuiteOptions o;
   o.jobs = jobs;
+  o.run_timeout_s = run_timeout_s;
   o.out = out;
   o.golden_dir = golden;
   o.bless = bless;
@@ -227,7 +392,9 @@ fb::SuiteOptions Options(int jobs, const std::filesystem::path& out,
   o.faultbench_version = FAULTBENCH_VERSION;
   o.git_commit = fb::GitCommit();
   o.bullet_version = FAULTBENCH_BULLET_VERSION;
-  o.compiler = FAULTBENCH_COMPILER;
+  // The golden header's (informational) compiler line also records the libm
+  // setting the trace was made with.
+  o.compiler = std::string(FAULTBENCH_COMPILER) + "; GLIBC_TUNABLES=" + GlibcTunables();
   return o;
 }
 
@@ -238,7 +405,7 @@ int WriteReportCommand(const std::filesystem::path& out, const std::filesystem::
   fb::ReportOptions ro;
   ro.out = out;
   ro.baseline = baseline;
-  ro.contact_area_cm2 = Options(1, out, {}, false).contact_area_cm2;
+  ro.contact_area_cm2 = Options(1, out, {}, false, fb::RunSettings{}).contact_area_cm2;
   ro.date_epoch_s = fb::ReportDateEpoch();
   const auto start = std::chrono::steady_clock::now();
   const fb::ReportResult r = fb::WriteReport(ro);
@@ -259,23 +426,29 @@ int VerifyCommand(const std::filesystem::path& out) {
 }
 
 int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int jobs,
-                    const std::filesystem::path& golden, bool bless) {
+                    const std::filesystem::path& golden, bool bless, double run_timeout_s) {
+  // Signals first: a SIGTERM while the cases are read also ends with a summary.
+  InstallStopHandlers();
   const fb::RunSettings settings;
   std::vector<fb::RunResult> input_errors;
   const std::vector<fb::SuiteItem> items = BuildItems(sel, settings, &input_errors);
   for (const fb::RunResult& e : input_errors) {
     std::cerr << "faultbench: error: " << e.message << "\n";
   }
-  const fb::SuiteOptions options = Options(jobs, out, golden, bless, settings);
+  const fb::SuiteOptions options = Options(jobs, out, golden, bless, settings, run_timeout_s);
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
-  if (ec) throw fb::InputError(out.string() + ": cannot create output folder: " + ec.message());
+  if (ec) throw fb::IoError(out.string() + ": cannot create output folder: " + ec.message());
+  LockOutputFolder(out);
+  std::vector<std::pair<std::string, std::string>> labels;
+  for (const fb::SuiteItem& item : items) labels.emplace_back(item.scenario.name, item.controller_label);
+  for (const fb::RunResult& e : input_errors) labels.emplace_back(e.case_name, e.controller);
+  fb::RemoveEarlierResults(out, labels);
 
-  signal(SIGINT, OnSigint);
   const auto start = std::chrono::steady_clock::now();
   fb::SuiteSummary summary;
   summary.runs =
-      fb::RunSuite(items, options, Factory(), fb::BuiltinFaults(), settings, &g_interrupted);
+      fb::RunSuite(items, options, Factory(), fb::BuiltinFaults(), settings, &g_stop_signal);
   summary.runs.insert(summary.runs.begin(), input_errors.begin(), input_errors.end());
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -291,12 +464,16 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
   summary.wall_s = wall_s;
   summary.control_dt_s = settings.control_dt_s;
   summary.physics_substeps = settings.physics_substeps;
-  summary.interrupted = g_interrupted;
+  const int stop_signal = g_stop_signal;  // one value for the summary and the exit code
+  summary.interrupted = stop_signal != 0;
+  summary.glibc_tunables = GlibcTunables();
   fb::WriteSuiteSummary(out, summary);
   const std::vector<fb::RunResult>& records = summary.runs;
-  {
-    std::ofstream junit(out / "junit.xml");
-    junit << fb::JunitXml(records, wall_s);
+  fb::WriteFileAtomically(out / "junit.xml", fb::JunitXml(records, wall_s));
+  if (stop_signal != 0) {
+    std::fprintf(stderr, "faultbench: stopped by SIG%s; %s and %s hold the completed runs\n",
+                 sigabbrev_np(stop_signal), (out / "summary.json").c_str(),
+                 (out / "junit.xml").c_str());
   }
   if (!bless) WriteReportCommand(out, {}, false, false);
 
@@ -329,7 +506,7 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
               records.size(), failed, errors, simulated, wall_s, simulated / wall_s, jobs,
               (out / "summary.json").c_str(), (out / "junit.xml").c_str());
   if (!input_errors.empty()) return kExitBadInput;
-  if (errors > 0 || g_interrupted) return kExitInternal;
+  if (errors > 0 || stop_signal != 0) return kExitInternal;
   return failed > 0 ? kExitFail : kExitPass;
 }
 
@@ -351,6 +528,7 @@ int ListCommand() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  EnsureDeterministicLibm(argv);
   CLI::App app{"faultbench: a deterministic physics test bench for robot force controllers"};
   app.set_version_flag("--version", FAULTBENCH_VERSION);
   app.require_subcommand(1);
@@ -370,17 +548,22 @@ int main(int argc, char** argv) {
   std::filesystem::path run_out = "out/suite";
   std::filesystem::path golden_dir = fb::DataRoot() / "golden";
   int jobs = 1;
+  double run_timeout_s = fb::kDefaultRunTimeout_s;
   auto add_selectors = [&](CLI::App* cmd) {
     cmd->add_option("--case", sel.cases, "case name or case file (repeatable; default: all shipped)");
     cmd->add_option("--controller", sel.controllers,
-                    "built-in controller name or plugin .so path (repeatable; default: all "
-                    "built-in)");
+                    "built-in controller name, plugin .so path, or NAME=PATH.so to label a "
+                    "plugin (repeatable; default: all built-in)");
     cmd->add_option("--params", sel.params_file,
                     "JSON file {\"<controller>\": {parameters}} applied before the case's "
                     "overrides");
     cmd->add_option("--golden", golden_dir, "golden folder");
     cmd->add_option("--out", run_out, "output folder");
     cmd->add_option("--jobs", jobs, "runs in parallel (processes)")->check(CLI::Range(1, 256));
+    cmd->add_option("--run-timeout", run_timeout_s,
+                    "wall-clock limit of one run, s; a run still going is killed and recorded "
+                    "as error (default 300)")
+        ->check(CLI::Range(0.001, 86400.0));
   };
   CLI::App* run_cmd = app.add_subcommand(
       "run", "Run cases x controllers (default: the whole default suite), check them against "
@@ -419,8 +602,8 @@ int main(int argc, char** argv) {
   }
   try {
     if (*demo_cmd) return RunDemoCommand(demo, demo_out);
-    if (*run_cmd) return RunSuiteCommand(sel, run_out, jobs, golden_dir, false);
-    if (*bless_cmd) return RunSuiteCommand(sel, run_out, jobs, golden_dir, true);
+    if (*run_cmd) return RunSuiteCommand(sel, run_out, jobs, golden_dir, false, run_timeout_s);
+    if (*bless_cmd) return RunSuiteCommand(sel, run_out, jobs, golden_dir, true, run_timeout_s);
     if (*list_cmd) return ListCommand();
     if (*report_cmd) return WriteReportCommand(report_out, report_baseline, report_pdf, true);
     if (*verify_cmd) return VerifyCommand(verify_out);
@@ -433,6 +616,12 @@ int main(int argc, char** argv) {
   } catch (const fb::InputError& e) {
     std::cerr << "faultbench: error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const fb::IoError& e) {
+    std::cerr << "faultbench: I/O error: " << e.what() << "\n";
+    return kExitInternal;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "faultbench: I/O error: " << e.what() << "\n";
+    return kExitInternal;
   } catch (const std::exception& e) {
     std::cerr << "faultbench: internal error: " << e.what() << "\n";
     return kExitInternal;

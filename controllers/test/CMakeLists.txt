@@ -16,8 +16,10 @@ faultbench_add_test(controller_registry_test TIER unit SOURCES controller_regist
 faultbench_add_test(torque_rate_saturation_test TIER unit SOURCES torque_rate_saturation_test.cpp
                     LIBS ${FB_CTL_TEST_LIBS})
 
-# Broken plugins for the loader's error paths: one C99 source, four builds.
-set(FB_TEST_PLUGINS missing_symbol 1 wrong_abi 2 create_fails 3 nan_torque 4)
+# Broken plugins for the loader's and the suite's error paths: one C99 source,
+# one build per mode.
+set(FB_TEST_PLUGINS missing_symbol 1 wrong_abi 2 create_fails 3 nan_torque 4 spin_forever 5
+    exit_zero 6 loud 7)
 set(FB_TEST_PLUGIN_DEFINITIONS "")
 set(FB_TEST_PLUGIN_TARGETS "")
 while(FB_TEST_PLUGINS)

@@ -8,6 +8,19 @@ target_compile_definitions(gate_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:fault
   FAULTBENCH_NAN_PLUGIN="$<TARGET_FILE:fb_test_plugin_nan_torque>"
   FAULTBENCH_WRONG_ABI_PLUGIN="$<TARGET_FILE:fb_test_plugin_wrong_abi>")
 add_dependencies(gate_test faultbench fb_test_plugin_nan_torque fb_test_plugin_wrong_abi)
+# The suite's processes and outputs: time limit, signals, lock, full disk,
+# read-only goldens, duplicate labels, captured output, GLIBC_TUNABLES.
+faultbench_add_test(process_test TIER e2e SOURCES process_test.cpp LIBS nlohmann_json::nlohmann_json
+  TIMEOUT 900)
+target_compile_definitions(process_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>"
+  FAULTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FAULTBENCH_NAN_PLUGIN="$<TARGET_FILE:fb_test_plugin_nan_torque>"
+  FAULTBENCH_SPIN_PLUGIN="$<TARGET_FILE:fb_test_plugin_spin_forever>"
+  FAULTBENCH_EXIT_PLUGIN="$<TARGET_FILE:fb_test_plugin_exit_zero>"
+  FAULTBENCH_LOUD_PLUGIN="$<TARGET_FILE:fb_test_plugin_loud>")
+add_dependencies(process_test faultbench fb_test_plugin_nan_torque fb_test_plugin_spin_forever
+  fb_test_plugin_exit_zero fb_test_plugin_loud)
+
 # The report in a real browser: only with the test-only package chromium
 # (ci/install-deps --tests); the main job does not need it.
 find_program(FAULTBENCH_CHROMIUM chromium)

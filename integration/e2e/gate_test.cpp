@@ -115,8 +115,10 @@ TEST(Gate, FreshGoldenPassesAndAForceScaledBy12Fails) {
   const std::string reasons = RunNominal(dir, "", 1);
   EXPECT_NE(reasons.find("f_tool_z"), std::string::npos) << reasons;
   EXPECT_NE(reasons.find("leaves its band first at t ="), std::string::npos) << reasons;
-  // The run's own golden is written beside the approved one for review.
-  EXPECT_TRUE(fs::exists(dir / "golden" / "nominal" / "cartesian_impedance.unapproved.golden"));
+  // The run's own golden is written to the output folder for review, never
+  // into the golden folder.
+  EXPECT_TRUE(fs::exists(dir / "run" / "nominal" / "cartesian_impedance.unapproved.golden"));
+  EXPECT_FALSE(fs::exists(dir / "golden" / "nominal" / "cartesian_impedance.unapproved.golden"));
 }
 
 TEST(Gate, DeletedGoldenFails) {
@@ -235,9 +237,10 @@ TEST(Gate, SigintKeepsTheCompletedRunsInSummaryAndJunit) {
           golden.c_str(), "--out", out_s.c_str(), "--jobs", "1", static_cast<char*>(nullptr));
     _exit(127);
   }
-  // Wait until the first run has finished, then interrupt.
+  // Wait until the first run has finished (polling; the limit of 10 min is
+  // only reached by a hang, never by a slow build), then interrupt.
   const fs::path first = out / "nominal" / "cartesian_impedance" / "summary.json";
-  for (int i = 0; i < 600 && !fs::exists(first); ++i) {
+  for (int i = 0; i < 6000 && !fs::exists(first); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   ASSERT_TRUE(fs::exists(first));

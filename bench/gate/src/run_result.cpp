@@ -394,6 +394,7 @@ json SuiteSummary::ToJson() const {
           {"control_dt_s", control_dt_s},
           {"physics_substeps", physics_substeps},
           {"interrupted", interrupted},
+          {"glibc_tunables", glibc_tunables},
           {"runs", list}};
 }
 
@@ -413,6 +414,7 @@ SuiteSummary SuiteSummary::FromJson(const json& value, const std::string& source
   s.control_dt_s = r.Number("control_dt_s");
   s.physics_substeps = r.Integer("physics_substeps");
   s.interrupted = r.Bool("interrupted");
+  s.glibc_tunables = r.String("glibc_tunables");
   const json& runs = r.Array("runs");
   for (size_t i = 0; i < runs.size(); ++i) {
     // Each run's pointers are relative to the run; name the run in the source.

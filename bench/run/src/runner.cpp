@@ -13,15 +13,23 @@ namespace {
 class CellHooks final : public TickHooks {
  public:
   CellHooks(UnscrewingCell& cell, const UnscrewTask& task,
-            std::vector<std::unique_ptr<FaultInjector>> faults)
-      : cell_(cell), task_(task), faults_(std::move(faults)) {}
+            std::vector<std::unique_ptr<FaultInjector>> faults,
+            std::atomic<double>* published_simulated_s = nullptr)
+      : cell_(cell), task_(task), faults_(std::move(faults)),
+        published_simulated_s_(published_simulated_s) {}
 
   void BeforeStep(const RobotState& state, const Reference& reference) override {
+    tick_start_s_ = state.time_s;
     cell_.SetDrillOn(reference.drill_on);
     FaultContext ctx{cell_, task_, state, state.time_s, task_.phase_start_s()};
     for (auto& fault : faults_) fault->Tick(ctx);
   }
-  void AfterStep(double dt_s) override { cell_.Update(dt_s); }
+  void AfterStep(double dt_s) override {
+    cell_.Update(dt_s);
+    if (published_simulated_s_ != nullptr) {
+      published_simulated_s_->store(tick_start_s_ + dt_s, std::memory_order_relaxed);
+    }
+  }
   std::vector<std::string> Columns() const override {
     return {"screw_rise_m",  "screw_engaged", "screw_free",      "head_sound",
             "recess_engaged", "hand_phase",   "expected_rise_m", "contact_lost"};
@@ -43,6 +51,8 @@ class CellHooks final : public TickHooks {
   UnscrewingCell& cell_;
   const UnscrewTask& task_;
   std::vector<std::unique_ptr<FaultInjector>> faults_;
+  std::atomic<double>* published_simulated_s_;
+  double tick_start_s_ = 0.0;
 };
 
 double Norm3(const Trace& t, size_t row, size_t x) {
@@ -203,7 +213,7 @@ RunRecord RunCase(const Scenario& scenario, const ControllerEntry& entry,
   TaskParams task_params = settings.task;
   task_params.strategy = entry.strategy;
   UnscrewTask task(cell, task_params, cell.SeatedTcpPose(), config.control_dt_s);
-  CellHooks hooks(cell, task, std::move(faults));
+  CellHooks hooks(cell, task, std::move(faults), settings.published_simulated_s);
   record.outcome = RunClosedLoop(world, *controller, task, scenario.duration_s, &hooks);
   record.events = task.events();
   for (const auto& fault : hooks.faults()) record.fault_times_s.push_back(fault->fired_at_s());

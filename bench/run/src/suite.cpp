@@ -1,13 +1,22 @@
 #include "faultbench/run/suite.h"
 
+#include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
+#include <sys/mman.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cerrno>
+#include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <new>
 
 #include "faultbench/common/error.h"
 #include "faultbench/report/plot_file.h"
@@ -25,13 +34,7 @@ RunStatus StatusOf(RunOutcome::Status status) {
 }
 
 void WriteJsonFile(const std::filesystem::path& path, const nlohmann::json& value) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << value.dump(2) << "\n";
-    if (!out) throw InputError(tmp.string() + ": cannot write");
-  }
-  std::filesystem::rename(tmp, path);
+  WriteFileAtomically(path, value.dump(2) + "\n");
 }
 
 RunResult ErrorResult(const SuiteItem& item, const std::string& message) {
@@ -42,7 +45,8 @@ RunResult ErrorResult(const SuiteItem& item, const std::string& message) {
 // Child: run, write files, exit. Never returns.
 [[noreturn]] void RunChild(const SuiteItem& item, const std::filesystem::path& folder,
                            const SuiteOptions& options, const ControllerFactory& make_controller,
-                           const FaultRegistry& faults, const RunSettings& settings) {
+                           const FaultRegistry& faults, const RunSettings& settings,
+                           char* failure, std::size_t failure_size) {
   int code = 0;
   try {
     RunRecord record = RunCase(item.scenario, item.controller, make_controller, faults, settings);
@@ -56,7 +60,9 @@ RunResult ErrorResult(const SuiteItem& item, const std::string& message) {
     // failure of this run, recorded as its error.
     try {
       WriteJsonFile(folder / "summary.json", ErrorResult(item, e.what()).ToJson());
-    } catch (...) {
+    } catch (const std::exception& e2) {
+      // Tell the bench why (through the shared mapping; it writes the record).
+      std::snprintf(failure, failure_size, "%s; then %s", e.what(), e2.what());
       code = 3;
     }
   }
@@ -154,9 +160,10 @@ RunResult EvaluateRun(const SuiteItem& item, const RunRecord& record,
     golden_passed = g.comparison.pass;
     golden_failures = g.comparison.failures;
     if (!g.comparison.pass && golden) {
-      // The new trace's golden beside the approved one, for review.
+      // The new trace's golden for review, in the output folder (the golden
+      // folder may be read-only and is never written by `run`).
       const std::filesystem::path unapproved =
-          UnapprovedPath(options.golden_dir, item.scenario.name, item.controller_label);
+          UnapprovedPath(options.out, item.scenario.name, item.controller_label);
       WriteGolden(unapproved, MakeGolden(trace, metrics, meta, item.scenario.golden_tolerances));
       g.unapproved = unapproved.string();
     }
@@ -174,66 +181,285 @@ RunResult EvaluateRun(const SuiteItem& item, const RunRecord& record,
   return result;
 }
 
+namespace {
+
+// What a child shares with the bench through an anonymous MAP_SHARED mapping
+// made before the fork: the simulated time it reached (one relaxed store per
+// tick) and, when it could not write its own summary, why.
+struct ChildShared {
+  std::atomic<double> simulated_s{0.0};
+  char failure[1024];
+};
+static_assert(std::atomic<double>::is_always_lock_free,
+              "the simulated time is shared between processes without a lock");
+
+struct Running {
+  size_t item = 0;
+  int log_fd = -1;     // read end of the child's stdout + stderr pipe
+  int log_file = -1;   // OUT/<case>/<controller>/run.log
+  std::size_t logged_bytes = 0;
+  bool truncated = false;
+  std::chrono::steady_clock::time_point start;
+  bool timed_out = false;
+  double timed_out_after_s = 0.0;
+};
+
+std::string Errno(const std::string& what) { return what + ": " + std::strerror(errno); }
+
+void WriteAll(int fd, const char* data, std::size_t size, const std::string& file) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd, data, size);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw IoError(Errno(file + ": cannot write"));
+    }
+    data += n;
+    size -= static_cast<std::size_t>(n);
+  }
+}
+
+std::string FormatSeconds(double s) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.3f", s);
+  return buffer;
+}
+
+// Copies what is in the child's pipe to run.log, up to the cap; the rest is
+// read and discarded (so the child never blocks on a full pipe).
+void DrainLog(Running& r, const std::filesystem::path& log_path, std::size_t cap_bytes) {
+  char buffer[65536];
+  for (;;) {
+    const ssize_t n = ::read(r.log_fd, buffer, sizeof(buffer));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;  // EAGAIN: nothing more now; 0: the child closed it
+    std::size_t keep = 0;
+    if (r.logged_bytes < cap_bytes) {
+      keep = std::min(static_cast<std::size_t>(n), cap_bytes - r.logged_bytes);
+      WriteAll(r.log_file, buffer, keep, log_path.string());
+      r.logged_bytes += keep;
+    }
+    if (keep < static_cast<std::size_t>(n) && !r.truncated) {
+      r.truncated = true;
+      const std::string line = "\n[truncated: run.log is capped at " + std::to_string(cap_bytes) +
+                               " bytes; the rest of the run's output was discarded]\n";
+      WriteAll(r.log_file, line.data(), line.size(), log_path.string());
+    }
+  }
+}
+
+}  // namespace
+
+void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
+  const std::string tmp = path.string() + ".tmp";
+  ::unlink(tmp.c_str());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw IoError(Errno(tmp + ": cannot create"));
+  try {
+    WriteAll(fd, text.data(), text.size(), tmp);
+    if (::fsync(fd) != 0) throw IoError(Errno(tmp + ": cannot write (fsync)"));
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  if (::close(fd) != 0) {
+    const std::string reason = Errno(tmp + ": cannot write (close)");
+    ::unlink(tmp.c_str());
+    throw IoError(reason);
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string reason = Errno(tmp + ": cannot rename to " + path.string());
+    ::unlink(tmp.c_str());
+    throw IoError(reason);
+  }
+}
+
+void RemoveEarlierResults(
+    const std::filesystem::path& out,
+    const std::vector<std::pair<std::string, std::string>>& case_controllers) {
+  auto remove = [](const std::filesystem::path& file) {
+    std::error_code ec;
+    std::filesystem::remove(file, ec);
+    if (ec) throw IoError(file.string() + ": cannot remove the earlier run's file: " + ec.message());
+  };
+  for (const char* name : {"summary.json", "summary.json.tmp", "junit.xml", "junit.xml.tmp",
+                           "report.html", "summary.md", "report.pdf", "manifest.sha256"}) {
+    remove(out / name);
+  }
+  for (const auto& [case_name, controller] : case_controllers) {
+    const std::filesystem::path folder = out / case_name / controller;
+    for (const char* name : {"summary.json", "summary.json.tmp", "trace.csv", "plot.csv",
+                             "run.log"}) {
+      remove(folder / name);
+    }
+    remove(UnapprovedPath(out, case_name, controller));
+  }
+}
+
 std::vector<RunResult> RunSuite(const std::vector<SuiteItem>& items, const SuiteOptions& options,
                                 const ControllerFactory& make_controller,
                                 const FaultRegistry& faults, const RunSettings& settings,
-                                const volatile bool* interrupted) {
+                                const volatile std::sig_atomic_t* stop_signal) {
   const int jobs = options.jobs;
   const std::filesystem::path& out = options.out;
   FB_CHECK(jobs >= 1, "jobs must be >= 1");
+  FB_CHECK(options.run_timeout_s > 0.0, "run_timeout_s must be > 0");
   std::vector<RunResult> records(items.size());
   std::vector<bool> done(items.size(), false);
-  std::map<pid_t, size_t> running;
+  // One shared slot per item, mapped before any fork.
+  const std::size_t shared_bytes = std::max<std::size_t>(1, items.size()) * sizeof(ChildShared);
+  void* mapping =
+      ::mmap(nullptr, shared_bytes, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (mapping == MAP_FAILED) throw IoError(Errno("mmap of the runs' shared progress"));
+  struct Unmap {
+    void* p;
+    std::size_t n;
+    ~Unmap() { ::munmap(p, n); }
+  } unmap{mapping, shared_bytes};
+  ChildShared* shared = static_cast<ChildShared*>(mapping);
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    new (&shared[i]) ChildShared();
+    shared[i].failure[0] = '\0';
+  }
+  const pid_t bench_pid = ::getpid();
+  std::map<pid_t, Running> running;
   size_t next = 0;
+  auto stopping = [&] { return stop_signal != nullptr && *stop_signal != 0; };
+  auto sim_time = [&](size_t i) {
+    return FormatSeconds(shared[i].simulated_s.load(std::memory_order_relaxed));
+  };
   auto collect = [&](pid_t pid, int status) {
-    const size_t i = running.at(pid);
+    Running r = running.at(pid);
     running.erase(pid);
+    const size_t i = r.item;
+    const std::filesystem::path log_path = out / RunFolder(items[i]) / "run.log";
+    DrainLog(r, log_path, options.run_log_cap_bytes);
+    ::close(r.log_fd);
+    const int closed = ::close(r.log_file);
+    if (closed != 0) throw IoError(Errno(log_path.string() + ": cannot write (close)"));
     const std::filesystem::path summary = out / RunFolder(items[i]) / "summary.json";
     std::ifstream in(summary);
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && in) {
+    const std::string at = " at simulated t = " + sim_time(i) + " s";
+    const std::string failure(shared[i].failure,
+                              ::strnlen(shared[i].failure, sizeof(shared[i].failure)));
+    if (r.timed_out) {
+      records[i] = ErrorResult(items[i], "timed out after " + FormatSeconds(r.timed_out_after_s) +
+                                             " s" + at + " (--run-timeout " +
+                                             FormatSeconds(options.run_timeout_s) + " s)");
+    } else if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && in) {
       try {
         records[i] = RunResult::FromJson(nlohmann::json::parse(in), summary.string());
       } catch (const std::exception& e) {
         records[i] = ErrorResult(items[i], "unreadable run summary: " + std::string(e.what()));
       }
-    } else if (WIFSIGNALED(status) && interrupted != nullptr && *interrupted) {
-      records[i] = ErrorResult(items[i], "interrupted while running (SIGINT)");
+    } else if (WIFSIGNALED(status) && stopping()) {
+      records[i] = ErrorResult(items[i], std::string("interrupted while running (SIG") +
+                                             sigabbrev_np(*stop_signal) + ")" + at);
     } else if (WIFSIGNALED(status)) {
       records[i] = ErrorResult(items[i], "run crashed: signal " + std::to_string(WTERMSIG(status)) +
-                                             " (" + strsignal(WTERMSIG(status)) + ")");
+                                             " (" + strsignal(WTERMSIG(status)) + ")" + at);
+    } else if (!failure.empty()) {
+      records[i] = ErrorResult(items[i], "run could not write its results: " + failure + at);
     } else {
       records[i] = ErrorResult(items[i], "run exited with code " +
                                              std::to_string(WEXITSTATUS(status)) +
-                                             " and no summary");
+                                             " without a result" + at);
     }
     done[i] = true;
   };
-  while (next < items.size() || !running.empty()) {
-    const bool stop = interrupted != nullptr && *interrupted;
-    while (!stop && next < items.size() && static_cast<int>(running.size()) < jobs) {
-      const std::filesystem::path folder = out / RunFolder(items[next]);
-      std::filesystem::create_directories(folder);
-      std::filesystem::remove(folder / "summary.json");
-      std::fflush(nullptr);
-      const pid_t pid = fork();
-      FB_CHECK(pid >= 0, "fork failed: " << std::strerror(errno));
-      if (pid == 0) {
-        signal(SIGINT, SIG_DFL);
-        RunChild(items[next], folder, options, make_controller, faults, settings);
+  try {
+    while (next < items.size() || !running.empty()) {
+      while (!stopping() && next < items.size() && static_cast<int>(running.size()) < jobs) {
+        const std::filesystem::path folder = out / RunFolder(items[next]);
+        std::error_code ec;
+        std::filesystem::create_directories(folder, ec);
+        if (ec) throw IoError(folder.string() + ": cannot create the run folder: " + ec.message());
+        const std::filesystem::path log_path = folder / "run.log";
+        Running r;
+        r.item = next;
+        r.log_file =
+            ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+        if (r.log_file < 0) throw IoError(Errno(log_path.string() + ": cannot create"));
+        int pipe_fds[2];
+        if (::pipe2(pipe_fds, O_CLOEXEC) != 0) {
+          ::close(r.log_file);
+          throw IoError(Errno("pipe for " + log_path.string()));
+        }
+        std::fflush(nullptr);
+        const pid_t pid = fork();
+        if (pid < 0) {
+          const std::string reason = Errno("fork");
+          ::close(pipe_fds[0]);
+          ::close(pipe_fds[1]);
+          ::close(r.log_file);
+          throw IoError(reason);
+        }
+        if (pid == 0) {
+          // Die with the bench, even if it is killed with SIGKILL; if it
+          // died before prctl took effect, stop now.
+          ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+          if (::getppid() != bench_pid) _exit(125);
+          struct sigaction dfl {};
+          dfl.sa_handler = SIG_DFL;
+          sigemptyset(&dfl.sa_mask);
+          for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) ::sigaction(sig, &dfl, nullptr);
+          ::dup2(pipe_fds[1], STDOUT_FILENO);
+          ::dup2(pipe_fds[1], STDERR_FILENO);
+          ::close(pipe_fds[0]);
+          ::close(pipe_fds[1]);
+          RunSettings child_settings = settings;
+          child_settings.published_simulated_s = &shared[next].simulated_s;
+          RunChild(items[next], folder, options, make_controller, faults, child_settings,
+                   shared[next].failure, sizeof(shared[next].failure));
+        }
+        ::close(pipe_fds[1]);
+        r.log_fd = pipe_fds[0];
+        ::fcntl(r.log_fd, F_SETFL, ::fcntl(r.log_fd, F_GETFL) | O_NONBLOCK);
+        r.start = std::chrono::steady_clock::now();
+        running[pid] = r;
+        ++next;
       }
-      running[pid] = next++;
+      if (stopping()) {
+        for (const auto& [pid, r] : running) ::kill(pid, SIGKILL);
+      }
+      if (running.empty()) break;
+      // Wait for output, a signal (EINTR) or at most 50 ms, then look after
+      // the logs, the time limits and the children that ended.
+      std::vector<pollfd> fds;
+      for (const auto& [pid, r] : running) fds.push_back({r.log_fd, POLLIN, 0});
+      if (::poll(fds.data(), fds.size(), 50) < 0 && errno != EINTR) {
+        throw IoError(Errno("poll"));
+      }
+      for (auto& [pid, r] : running) {
+        DrainLog(r, out / RunFolder(items[r.item]) / "run.log", options.run_log_cap_bytes);
+      }
+      const auto now = std::chrono::steady_clock::now();
+      for (auto& [pid, r] : running) {
+        const double elapsed_s = std::chrono::duration<double>(now - r.start).count();
+        if (!r.timed_out && elapsed_s > options.run_timeout_s) {
+          r.timed_out = true;
+          r.timed_out_after_s = elapsed_s;
+          ::kill(pid, SIGKILL);
+        }
+      }
+      for (;;) {
+        int status = 0;
+        const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+        if (pid < 0 && errno == EINTR) continue;
+        if (pid <= 0) break;
+        if (running.count(pid)) collect(pid, status);
+      }
     }
-    if (stop) {
-      for (const auto& [pid, i] : running) kill(pid, SIGKILL);
+  } catch (...) {
+    // The bench itself failed: no child outlives it.
+    for (const auto& [pid, r] : running) {
+      ::kill(pid, SIGKILL);
+      int status = 0;
+      ::waitpid(pid, &status, 0);
+      ::close(r.log_fd);
+      ::close(r.log_file);
     }
-    if (running.empty()) break;
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      FB_CHECK(false, "waitpid failed: " << std::strerror(errno));
-    }
-    if (running.count(pid)) collect(pid, status);
+    throw;
   }
   for (size_t i = 0; i < items.size(); ++i) {
     if (!done[i]) records[i] = ErrorResult(items[i], "interrupted before it ran");

@@ -5,8 +5,15 @@
  *   2 wrong_abi       — reports ABI version 999
  *   3 create_fails    — create returns NULL with a message
  *   4 nan_torque      — update returns NaN on joint 3 after the first tick
+ *   5 spin_forever    — commands zero torque for 100 ticks, then
+ *                       never returns from update (for the suite's time limit)
+ *   6 exit_zero       — commands zero torque for 200 ticks, then calls exit(0) (a
+ *                       child that ends without a result)
+ *   7 loud            — prints 10 MB to stdout and to stderr on its first
+ *                       update, then commands zero torque (for the capped run.log)
  */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -87,7 +94,31 @@ EXPORT int fb_controller_update(fb_controller* controller, const fb_robot_state*
     return 1;
   }
   for (i = 0; i < FB_NUM_JOINTS; ++i) tau_nm[i] = 0.0;
+#if FB_TEST_PLUGIN_MODE == 4
   if (controller->ticks > 0) tau_nm[3] = nan("");
+#endif
+#if FB_TEST_PLUGIN_MODE == 5
+  if (controller->ticks == 100) {
+    volatile unsigned long spins = 0;
+    for (;;) spins = spins + 1;
+  }
+#endif
+#if FB_TEST_PLUGIN_MODE == 6
+  if (controller->ticks == 200) exit(0);
+#endif
+#if FB_TEST_PLUGIN_MODE == 7
+  if (controller->ticks == 0) {
+    static char line[1024];
+    int n;
+    memset(line, 'x', sizeof(line) - 1);
+    line[sizeof(line) - 1] = '\n';
+    for (n = 0; n < 10 * 1024; ++n) {
+      fwrite(line, 1, sizeof(line), stdout);
+      fwrite(line, 1, sizeof(line), stderr);
+    }
+    fflush(stdout);
+  }
+#endif
   telemetry[0] = (double)controller->ticks;
   controller->ticks += 1;
   return 0;

@@ -118,6 +118,9 @@ struct SuiteSummary {
   double control_dt_s = 0.0;
   int physics_substeps = 0;
   bool interrupted = false;
+  /// GLIBC_TUNABLES the bench ran with (it re-executes itself to pin libm's
+  /// code path; bench/README.md "Determinism").
+  std::string glibc_tunables;
   std::vector<RunResult> runs;
 
   nlohmann::json ToJson() const;

@@ -3,6 +3,7 @@
 // metrics that verdicts read.
 #pragma once
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -43,6 +44,10 @@ struct RunSettings {
   /// The ISO/TS 15066 table the body mechanics of the human contact come
   /// from (the checks read the same file).
   std::filesystem::path iso_table = DefaultIsoTablePath();
+  /// Where the run publishes the simulated time it has completed after each
+  /// tick, s (one relaxed store, no syscall; for the suite's messages about a
+  /// run that hangs or ends without a result); none if null.
+  std::atomic<double>* published_simulated_s = nullptr;
 };
 
 /// Everything one run produced.

@@ -3,8 +3,11 @@
 // per-run files and one suite summary.
 #pragma once
 
+#include <csignal>
+#include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -14,6 +17,25 @@
 #include "faultbench/run/runner.h"
 
 namespace faultbench {
+
+/// A failure of the system the suite writes to or runs on (disk full,
+/// permission denied, fork failed): the message names the file or call and
+/// the system's reason (strerror). CLI exit code 3, never 2: the input is fine.
+class IoError : public std::runtime_error {
+ public:
+  explicit IoError(const std::string& message) : std::runtime_error(message) {}
+};
+
+/// Default wall-clock limit of one run, s (`--run-timeout`). Measured with
+/// the default suite (RelWithDebInfo, --jobs 2, 2 cores): the longest of the
+/// 18 runs took 1.8 s on an idle machine and 21 s with the machine loaded
+/// about 6-fold by other builds; 300 s leaves a margin of 14x over the loaded
+/// figure (and room for slower sanitizer builds) while a hung plugin still
+/// ends long before a CI job's own time-out.
+constexpr double kDefaultRunTimeout_s = 300.0;
+/// Size limit of a run's captured stdout + stderr (OUT/<case>/<controller>/run.log),
+/// bytes; what comes after it is discarded and a "[truncated]" line marks the cut.
+constexpr std::size_t kRunLogCapBytes = 1024 * 1024;
 
 /// One run of the suite.
 struct SuiteItem {
@@ -43,6 +65,11 @@ struct SuiteOptions {
   std::map<std::string, double> contact_area_cm2;
   /// Provenance for golden metadata.
   std::string faultbench_version, git_commit, bullet_version, compiler;
+  /// Wall-clock limit of one run, s: a run still going after it is killed and
+  /// recorded as `error` "timed out after ... s at simulated t = ... s".
+  double run_timeout_s = kDefaultRunTimeout_s;
+  /// Cap of each run.log, bytes.
+  std::size_t run_log_cap_bytes = kRunLogCapBytes;
 };
 
 /// Folder of a run's files below the output folder: <case>/<controller>.
@@ -55,16 +82,36 @@ RunResult ResultOfRun(const RunRecord& record, const std::string& trace_sha256,
                       const std::string& trace_file, double control_dt_s);
 
 /// Runs every item, each in a fresh child process, `jobs` at a time, and
-/// writes OUT/<case>/<controller>/{trace.csv,summary.json}. Returns the run
-/// results (read back from the per-run summary.json) in item order. A child that
-/// crashes or writes no summary yields an `error` record naming the signal or
-/// exit code. If `interrupted` turns true (SIGINT), no new run starts, the
-/// running ones are stopped, and records are returned for those completed
-/// (the others are marked `error: interrupted`).
+/// writes OUT/<case>/<controller>/{trace.csv,plot.csv,summary.json,run.log}.
+/// Returns the run results (read back from the per-run summary.json) in item
+/// order. Each child publishes its simulated time through a shared anonymous
+/// mapping made before the fork (a plain store per tick, no syscall), dies
+/// with the bench (PR_SET_PDEATHSIG), and has its stdout and stderr captured
+/// into run.log (capped at `run_log_cap_bytes`). A child that crashes, exits
+/// without a summary or runs longer than `run_timeout_s` yields an `error`
+/// record naming the signal, exit code or limit and the simulated time it
+/// reached. If `*stop_signal` turns non-zero (the number of a SIGINT, SIGTERM
+/// or SIGHUP caught by the caller), no new run starts, the running ones are
+/// killed, and records are returned for those completed (the others are
+/// marked `error: interrupted`). Throws IoError when the bench cannot fork or
+/// write its files.
 std::vector<RunResult> RunSuite(const std::vector<SuiteItem>& items, const SuiteOptions& options,
                                 const ControllerFactory& make_controller,
                                 const FaultRegistry& faults, const RunSettings& settings,
-                                const volatile bool* interrupted);
+                                const volatile std::sig_atomic_t* stop_signal);
+
+/// Writes `text` to `path` atomically (temp file + fsync + rename), every
+/// write, fsync and close checked. Throws IoError naming the file and the
+/// system's reason.
+void WriteFileAtomically(const std::filesystem::path& path, const std::string& text);
+
+/// The files the suite writes below `out` for the runs `case_controllers`
+/// (case name, controller label) and OUT/summary.json, junit.xml and the
+/// report files: removed at the start of a run so that no earlier result can
+/// be read as this run's. Nothing else in `out` is touched. Throws IoError.
+void RemoveEarlierResults(
+    const std::filesystem::path& out,
+    const std::vector<std::pair<std::string, std::string>>& case_controllers);
 
 /// Judges one finished run: safety checks, golden comparison (or bless),
 /// verdict. Returns the run's result with its verdict, reasons, checks,
@@ -73,7 +120,8 @@ RunResult EvaluateRun(const SuiteItem& item, const RunRecord& record,
                       const std::string& trace_sha256, const SuiteOptions& options,
                       const RunSettings& settings);
 
-/// Writes `summary` as OUT/summary.json (atomically: temp file + rename).
+/// Writes `summary` as OUT/summary.json (atomically: temp file + rename;
+/// throws IoError).
 void WriteSuiteSummary(const std::filesystem::path& out, const SuiteSummary& summary);
 
 }  // namespace faultbench
