@@ -13,15 +13,23 @@
  *   7 allocates       — mallocs 64 MiB blocks without bound until one fails
  * Where the call succeeds the plugin carries on with zero torques, so a
  * missing sandbox shows as a run that does not end in its error.
+ * Plugins for the suite's process handling:
+ *   8 spin_forever    — commands zero torque for 100 ticks, then
+ *                       never returns from update (for the suite's time limit)
+ *   9 exit_zero       — commands zero torque for 200 ticks, then calls exit(0) (a
+ *                       child that ends without a result)
+ *  10 loud            — prints 10 MB to stdout and to stderr on its first
+ *                       update, then commands zero torque (for the capped run.log)
  */
 /* POSIX (sockets, strerror, close) for the sandbox modes; C99 otherwise. */
 #define _POSIX_C_SOURCE 200809L
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#if FB_TEST_PLUGIN_MODE >= 5
+#if FB_TEST_PLUGIN_MODE >= 5 && FB_TEST_PLUGIN_MODE <= 7
 #include <arpa/inet.h>
 #include <errno.h>
 #include <netinet/in.h>
@@ -92,7 +100,7 @@ EXPORT int fb_controller_reset(fb_controller* controller, const fb_robot_state* 
   return 0;
 }
 
-#if FB_TEST_PLUGIN_MODE >= 5
+#if FB_TEST_PLUGIN_MODE >= 5 && FB_TEST_PLUGIN_MODE <= 7
 /* Returns non-zero with a message when the system refused. */
 static int hostile_act(char* error, size_t error_size) {
   char message[512];
@@ -156,8 +164,30 @@ EXPORT int fb_controller_update(fb_controller* controller, const fb_robot_state*
   for (i = 0; i < FB_NUM_JOINTS; ++i) tau_nm[i] = 0.0;
 #if FB_TEST_PLUGIN_MODE == 4
   if (controller->ticks > 0) tau_nm[3] = nan("");
-#elif FB_TEST_PLUGIN_MODE >= 5
+#elif FB_TEST_PLUGIN_MODE >= 5 && FB_TEST_PLUGIN_MODE <= 7
   if (controller->ticks == 0 && hostile_act(error, error_size) != 0) return 1;
+#endif
+#if FB_TEST_PLUGIN_MODE == 8
+  if (controller->ticks == 100) {
+    volatile unsigned long spins = 0;
+    for (;;) spins = spins + 1;
+  }
+#endif
+#if FB_TEST_PLUGIN_MODE == 9
+  if (controller->ticks == 200) exit(0);
+#endif
+#if FB_TEST_PLUGIN_MODE == 10
+  if (controller->ticks == 0) {
+    static char line[1024];
+    int n;
+    memset(line, 'x', sizeof(line) - 1);
+    line[sizeof(line) - 1] = '\n';
+    for (n = 0; n < 10 * 1024; ++n) {
+      fwrite(line, 1, sizeof(line), stdout);
+      fwrite(line, 1, sizeof(line), stderr);
+    }
+    fflush(stdout);
+  }
 #endif
   telemetry[0] = (double)controller->ticks;
   controller->ticks += 1;
