@@ -125,7 +125,7 @@ TEST(Gate, FreshGoldenPassesAndAForceScaledBy12Fails) {
   EXPECT_NE(reasons.find("leaves its band first at t ="), std::string::npos) << reasons;
   // The run's own golden is written to the output folder for review, never
   // into the golden folder.
-  EXPECT_TRUE(fs::exists(dir / "run" / "nominal" / "cartesian_impedance.unapproved.golden"));
+  EXPECT_TRUE(fs::exists(dir / "run" / "nominal" / "cartesian_impedance" / "cartesian_impedance.unapproved.golden"));
   EXPECT_FALSE(fs::exists(dir / "golden" / "nominal" / "cartesian_impedance.unapproved.golden"));
 }
 

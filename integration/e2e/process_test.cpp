@@ -306,7 +306,7 @@ TEST(Process, AReadOnlyGoldenFolderKeepsAMismatchAFail) {
   const nlohmann::json summary = ReadJson(out / "summary.json");
   EXPECT_EQ(summary["runs"][0]["verdict"], "fail");
   EXPECT_FALSE(summary["runs"][0]["reasons"].empty());
-  EXPECT_TRUE(fs::exists(out / "nominal" / "cartesian_impedance.unapproved.golden"));
+  EXPECT_TRUE(fs::exists(out / "nominal" / "cartesian_impedance" / "cartesian_impedance.unapproved.golden"));
   EXPECT_FALSE(fs::exists(golden / "nominal" / "cartesian_impedance.unapproved.golden"));
 }
 

@@ -228,7 +228,11 @@ void EnterRunSandbox(const std::filesystem::path& run_folder,
   std::error_code ec;
   if (bless) std::filesystem::create_directories(golden_case_folder, ec);
   FB_CHECK(!ec, "sandbox: cannot create " << golden_case_folder.string() << ": " << ec.message());
-  if (std::filesystem::is_directory(golden_case_folder, ec)) writable.push_back(golden_case_folder);
+  // The golden folder is written only by bless; a run (and its plugin) only
+  // reads it, so a plugin cannot edit its own goldens.
+  if (bless && std::filesystem::is_directory(golden_case_folder, ec)) {
+    writable.push_back(golden_case_folder);
+  }
   ApplyLimits(limits);
   FB_CHECK(prctl(PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0) == 0, "PR_SET_NO_NEW_PRIVS: " << Errno(errno));
   ApplyLandlock(writable);

@@ -165,8 +165,9 @@ RunResult EvaluateRun(const SuiteItem& item, const RunRecord& record,
     if (!g.comparison.pass && golden) {
       // The new trace's golden for review, in the output folder (the golden
       // folder may be read-only and is never written by `run`).
+      // Inside the run's own folder: the only place the sandboxed child may write.
       const std::filesystem::path unapproved =
-          UnapprovedPath(options.out, item.scenario.name, item.controller_label);
+          options.out / RunFolder(item) / (item.controller_label + ".unapproved.golden");
       WriteGolden(unapproved, MakeGolden(trace, metrics, meta, item.scenario.golden_tolerances));
       g.unapproved = unapproved.string();
     }
@@ -295,7 +296,7 @@ void RemoveEarlierResults(
                              "run.log"}) {
       remove(folder / name);
     }
-    remove(UnapprovedPath(out, case_name, controller));
+    remove(folder / (controller + ".unapproved.golden"));
   }
 }
 
