@@ -1,6 +1,7 @@
 #include "faultbench/gate/junit.h"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "faultbench/common/error.h"
@@ -37,6 +38,16 @@ std::string Escape(const std::string& text, bool attribute) {
   return out;
 }
 
+// Margin of a check in % of its limit: (limit - value) / limit for an upper
+// bound, (value - limit) / limit for a lower bound; "n/a" for a zero limit.
+std::string CheckMarginText(const CheckResult& c) {
+  if (c.limit == 0.0 || !std::isfinite(c.limit) || !std::isfinite(c.value)) return "n/a";
+  const double margin = (c.lower_bound ? c.value - c.limit : c.limit - c.value) / std::abs(c.limit);
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%+.1f %%", 100.0 * margin);
+  return buffer;
+}
+
 std::string Seconds(double s) {
   FB_CHECK(std::isfinite(s) && s >= 0.0, "wall time = " << s << " s: must be finite and >= 0");
   return FormatNumber(s);
@@ -65,6 +76,19 @@ std::string JunitXml(const std::vector<RunResult>& runs, double wall_s) {
     for (const std::string& reason : r.reasons) {
       message += (message.empty() ? "" : "; ") + reason;
       text += reason + "\n";
+    }
+    // Every failed check once more with its numbers: value, limit, margin
+    // (how far inside the limit, in % of the limit; negative = violated).
+    if (r.details) {
+      for (const CheckResult& c : r.details->checks) {
+        if (c.passed) continue;
+        text += "check " + c.name + ": value " + FormatNumber(c.value) + " " + c.unit +
+                ", limit " + FormatNumber(c.limit) + " " + c.unit + ", margin " +
+                CheckMarginText(c) + (c.first_violation_s
+                                          ? ", first at t = " + FormatNumber(*c.first_violation_s) + " s"
+                                          : std::string()) +
+                " (" + c.limit_source + ")\n";
+      }
     }
     const std::string verdict = VerdictName(r.verdict);
     if (message.empty()) message = verdict + " (no reason given)";

@@ -62,6 +62,40 @@ TEST(Junit, CountsAndOneTestcasePerRun) {
   EXPECT_EQ(xml.substr(xml.size() - 13), "</testsuite>\n");
 }
 
+TEST(Junit, FailedChecksCarryValueLimitAndMargin) {
+  RunResult r = RunJson("human_push", "cartesian_impedance", "fail", {"check failed"}, 1.0);
+  RunDetails& d = r.details.emplace();
+  CheckResult over;  // 300 N against 280 N: 7.1 % beyond the limit
+  over.name = "iso_transient_force_human";
+  over.passed = false;
+  over.value = 300.0;
+  over.limit = 280.0;
+  over.unit = "N";
+  over.limit_source = "ISO/TS 15066 Table A.2, area 22";
+  over.first_violation_s = 24.5;
+  CheckResult under;  // a lower bound: 0.5 against at least 1 is 50 % short
+  under.name = "task_screw_removed";
+  under.passed = false;
+  under.value = 0.5;
+  under.limit = 1.0;
+  under.unit = "1";
+  under.limit_source = "case";
+  under.lower_bound = true;
+  CheckResult fine = over;  // passed checks are not repeated
+  fine.name = "iso_quasi_static_force_human";
+  fine.passed = true;
+  d.checks = {over, under, fine};
+  const std::string xml = JunitXml({r}, 1.0);
+  EXPECT_NE(xml.find("check iso_transient_force_human: value 300 N, limit 280 N, margin -7.1 %, "
+                     "first at t = 24.5 s (ISO/TS 15066 Table A.2, area 22)\n"),
+            std::string::npos)
+      << xml;
+  EXPECT_NE(xml.find("check task_screw_removed: value 0.5 1, limit 1 1, margin -50.0 % (case)\n"),
+            std::string::npos)
+      << xml;
+  EXPECT_EQ(xml.find("iso_quasi_static_force_human"), std::string::npos) << xml;
+}
+
 TEST(Junit, EmptySuite) {
   const std::string xml = JunitXml({}, 0.0);
   EXPECT_NE(xml.find("tests=\"0\" failures=\"0\" errors=\"0\""), std::string::npos) << xml;
