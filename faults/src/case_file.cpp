@@ -1,6 +1,7 @@
 #include "faultbench/faults/case_file.h"
 
 #include <algorithm>
+#include <fstream>
 #include <map>
 #include <utility>
 
