@@ -238,7 +238,7 @@ int WriteReportCommand(const std::filesystem::path& out, const std::filesystem::
   fb::ReportOptions ro;
   ro.out = out;
   ro.baseline = baseline;
-  ro.contact_area_cm2 = Options(1, out, {}, false).contact_area_cm2;
+  ro.contact_area_cm2 = Options(1, out, {}, false, fb::RunSettings{}).contact_area_cm2;
   ro.date_epoch_s = fb::ReportDateEpoch();
   const auto start = std::chrono::steady_clock::now();
   const fb::ReportResult r = fb::WriteReport(ro);
