@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
@@ -302,8 +303,14 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
 
   int failed = 0, errors = 0;
   double simulated = 0.0;
-  std::printf("%-16s %-24s %-7s %9s %9s %9s %9s %7s\n", "case", "controller", "verdict",
-              "F_loss", "Fext_loss", "F_push", "Fext_push", "wall_s");
+  // Whether each run's controller declared promises (a plugin may declare none).
+  std::map<std::pair<std::string, std::string>, std::string> promises;
+  for (const fb::SuiteItem& item : items) {
+    promises[{item.scenario.name, item.controller_label}] =
+        item.promises.declared ? "declared" : "none";
+  }
+  std::printf("%-16s %-24s %-7s %9s %9s %9s %9s %7s %-8s\n", "case", "controller", "verdict",
+              "F_loss", "Fext_loss", "F_push", "Fext_push", "wall_s", "promises");
   for (const fb::RunResult& r : records) {
     failed += r.verdict == fb::Verdict::kFail;
     errors += r.verdict == fb::Verdict::kError;
@@ -312,14 +319,21 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
       return m ? FormatMetric((*m).*field) : std::string("-");
     };
     if (r.details) simulated += r.details->simulated_s;
-    std::printf("%-16s %-24s %-7s %9s %9s %9s %9s %7s\n", r.case_name.c_str(),
+    const auto declared = promises.find({r.case_name, r.controller});
+    std::printf("%-16s %-24s %-7s %9s %9s %9s %9s %7s %-8s\n", r.case_name.c_str(),
                 r.controller.c_str(), fb::VerdictName(r.verdict).c_str(),
                 metric(&fb::RunMetrics::impact_force_contact_loss_n).c_str(),
                 metric(&fb::RunMetrics::impact_f_ext_contact_loss_n).c_str(),
                 metric(&fb::RunMetrics::impact_force_after_push_n).c_str(),
                 metric(&fb::RunMetrics::impact_f_ext_after_push_n).c_str(),
-                FormatMetric(r.wall_s).c_str());
+                FormatMetric(r.wall_s).c_str(),
+                declared == promises.end() ? "-" : declared->second.c_str());
     for (const std::string& reason : r.reasons) std::printf("    %s\n", reason.c_str());
+    if (r.details) {
+      for (const std::string& note : r.details->notes) {
+        if (note.rfind("no promises declared", 0) == 0) std::printf("    note: %s\n", note.c_str());
+      }
+    }
     if (bless && r.details && r.details->bless) {
       std::printf("    bless: %s\n", r.details->bless->c_str());
     }

@@ -8,6 +8,8 @@ faultbench_add_library(gate
     src/run_result.cpp
     src/run_metrics.cpp
     src/safety.cpp
+    src/task_outcome.cpp
+    src/determinism.cpp
   PUBLIC faultbench::common)
 
 if(FAULTBENCH_BUILD_TESTS)

@@ -33,10 +33,8 @@ std::vector<BuiltinController> MakeTable() {
                          EnergyAwareImpedanceParams::FromJson(params, source));
                    },
                    [](const nlohmann::json& params, const std::string& source) {
-                     const auto p = EnergyAwareImpedanceParams::FromJson(params, source);
-                     ControllerPromises out;
-                     out.max_e_total_j = p.energy_limit_j;
-                     TankPromises(p.tank, &out);
+                     ControllerPromises out = EnergyAwareImpedancePromises(
+                         EnergyAwareImpedanceParams::FromJson(params, source));
                      out.source =
                          "energy_aware_impedance parameters energy_limit_j and tank_* (paper "
                          "Table I)";
@@ -93,10 +91,15 @@ EngageStrategy EngageStrategyOf(std::string_view name_or_path, const std::string
 
 ControllerPromises PromisesOf(std::string_view name_or_path, const nlohmann::json& params,
                               const std::string& source_label) {
-  if (name_or_path.ends_with(".so")) return {};
+  if (name_or_path.ends_with(".so")) {
+    return PluginPromises(std::string(name_or_path), params, source_label);
+  }
   const BuiltinController* c = FindBuiltinController(name_or_path);
   if (c == nullptr) ThrowUnknown(name_or_path, source_label);
-  return c->promises(params, source_label);
+  ControllerPromises p = c->promises(params, source_label);
+  p.declared = true;
+  p.declared_by = "registry entry " + c->name;
+  return p;
 }
 
 std::unique_ptr<Controller> MakeController(std::string_view name_or_path,

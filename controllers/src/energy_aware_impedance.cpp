@@ -132,4 +132,18 @@ Command EnergyAwareImpedance::Update(const RobotState& state, const RobotModel& 
   return command;
 }
 
+ControllerPromises EnergyAwareImpedancePromises(const EnergyAwareImpedanceParams& p) {
+  ControllerPromises out;
+  out.max_e_total_j = p.energy_limit_j;
+  out.max_power_w = p.motion_power_limit_w;
+  out.tank_min_j = p.tank.energy_min_j;
+  out.tank_max_j = p.tank.energy_max_j;
+  out.tank_initial_j = p.tank.energy_initial_j;
+  if (p.stiffness_coupling_n_per_rad == 0.0) {
+    out.stiffness_translational_n_per_m = p.stiffness_translational_n_per_m;
+    out.stiffness_rotational_nm_per_rad = p.stiffness_rotational_n_m_per_rad;
+  }
+  return out;
+}
+
 }  // namespace faultbench

@@ -2,6 +2,8 @@
 
 #include <dlfcn.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 
@@ -99,11 +101,16 @@ class PluginController final : public Controller {
   std::vector<std::string> telemetry_names_;
 };
 
-}  // namespace
+// The opened plugin: library, functions, one instance, its telemetry names.
+struct Opened {
+  std::unique_ptr<Library> library;
+  Api api;
+  fb_controller* instance = nullptr;
+  std::vector<std::string> names;
+};
 
-std::unique_ptr<Controller> LoadPluginController(const std::string& path,
-                                                 const nlohmann::json& params,
-                                                 const std::string& source_label) {
+Opened Open(const std::string& path, const nlohmann::json& params,
+            const std::string& source_label) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw InputError(path + ": controller plugin not found (no such file)");
@@ -149,8 +156,92 @@ std::unique_ptr<Controller> LoadPluginController(const std::string& path,
     }
     names.emplace_back(name);
   }
-  return std::make_unique<PluginController>(path, std::move(library), api, instance,
-                                            std::move(names));
+  return {std::move(library), api, instance, std::move(names)};
+}
+
+std::string Bits(uint32_t bits) {
+  char text[16];
+  std::snprintf(text, sizeof text, "0x%x", bits);
+  return text;
+}
+
+}  // namespace
+
+std::unique_ptr<Controller> LoadPluginController(const std::string& path,
+                                                 const nlohmann::json& params,
+                                                 const std::string& source_label) {
+  Opened o = Open(path, params, source_label);
+  return std::make_unique<PluginController>(path, std::move(o.library), o.api, o.instance,
+                                            std::move(o.names));
+}
+
+ControllerPromises PluginPromises(const std::string& path, const nlohmann::json& params,
+                                  const std::string& source_label) {
+  Opened o = Open(path, params, source_label);
+  struct Instance {
+    Opened& o;
+    ~Instance() { o.api.destroy(o.instance); }
+  } guard{o};
+  ControllerPromises p;
+  p.source = path + " (fb_controller_promises)";
+  dlerror();
+  void* address = dlsym(o.library->handle, FB_SYMBOL_PROMISES);
+  if (address == nullptr) {
+    p.declared = false;
+    p.declared_by = path + ": no promises declared (the plugin exports no " +
+                    std::string(FB_SYMBOL_PROMISES) + ")";
+    return p;
+  }
+  const auto fn = reinterpret_cast<fb_controller_promises_fn>(address);
+  fb_promises v = {};
+  v.struct_size = sizeof v;
+  char error[kErrorSize] = {0};
+  const std::string where = path + ": " + FB_SYMBOL_PROMISES;
+  if (fn(o.instance, &v, error, kErrorSize) != 0) {
+    throw InputError(where + " failed: " + error);
+  }
+  if (v.struct_size != sizeof v) {
+    throw InputError(where + ": struct_size = " + std::to_string(v.struct_size) +
+                     ": must stay " + std::to_string(sizeof v) + " (the size the bench wrote)");
+  }
+  if (v.version != FB_CONTROLLER_PROMISES_VERSION) {
+    throw InputError(where + ": version = " + std::to_string(v.version) +
+                     ": this faultbench knows promises version " +
+                     std::to_string(FB_CONTROLLER_PROMISES_VERSION));
+  }
+  if ((v.declared & ~FB_PROMISE_KNOWN_BITS) != 0) {
+    throw InputError(where + ": declared = " + Bits(v.declared) + ": unknown bits " +
+                     Bits(v.declared & ~FB_PROMISE_KNOWN_BITS) + " (known: " +
+                     Bits(FB_PROMISE_KNOWN_BITS) + ")");
+  }
+  const auto take = [&](uint32_t bit, double value, const char* field,
+                        std::optional<double>* out) {
+    if ((v.declared & bit) == 0) return;
+    if (!std::isfinite(value)) {
+      throw InputError(where + ": " + field + " = " + std::to_string(value) +
+                       ": a declared promise must be finite");
+    }
+    *out = value;
+  };
+  take(FB_PROMISE_MAX_E_TOTAL, v.max_e_total_j, "max_e_total_j", &p.max_e_total_j);
+  take(FB_PROMISE_MAX_POWER, v.max_power_w, "max_power_w", &p.max_power_w);
+  take(FB_PROMISE_TANK_MIN, v.tank_min_j, "tank_min_j", &p.tank_min_j);
+  take(FB_PROMISE_TANK_MAX, v.tank_max_j, "tank_max_j", &p.tank_max_j);
+  take(FB_PROMISE_PASSIVITY, v.tank_initial_j, "tank_initial_j", &p.tank_initial_j);
+  take(FB_PROMISE_STIFFNESS, v.stiffness_translational_n_per_m, "stiffness_translational_n_per_m",
+       &p.stiffness_translational_n_per_m);
+  take(FB_PROMISE_STIFFNESS, v.stiffness_rotational_nm_per_rad, "stiffness_rotational_nm_per_rad",
+       &p.stiffness_rotational_nm_per_rad);
+  const double lo = p.tank_min_j.value_or(-HUGE_VAL), hi = p.tank_max_j.value_or(HUGE_VAL);
+  const double e0 = p.tank_initial_j.value_or(lo);
+  if (!(lo <= e0 && e0 <= hi)) {
+    throw InputError(where + ": tank_min_j, tank_initial_j, tank_max_j = " + std::to_string(lo) +
+                     ", " + std::to_string(e0) + ", " + std::to_string(hi) +
+                     " J: must be ordered min <= initial <= max");
+  }
+  p.declared = true;
+  p.declared_by = path + ": fb_controller_promises v" + std::to_string(v.version);
+  return p;
 }
 
 }  // namespace faultbench

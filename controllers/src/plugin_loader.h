@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "faultbench/common/controller_promises.h"
 #include "faultbench/model/controller.h"
 
 namespace faultbench {
@@ -28,5 +29,17 @@ namespace faultbench {
 std::unique_ptr<Controller> LoadPluginController(const std::string& path,
                                                  const nlohmann::json& params,
                                                  const std::string& source_label);
+
+/// What the plugin at `path` promises for `params` (controller_abi.h,
+/// fb_controller_promises): loads it, creates an instance, asks it, and
+/// destroys it. A plugin without the symbol: declared false, declared_by
+/// "<path>: no promises declared (the plugin exports no
+/// fb_controller_promises)". Throws InputError (naming the path) as
+/// LoadPluginController, and when the call fails (with the plugin's
+/// message), the version or struct_size is not one the bench wrote or knows,
+/// `declared` has unknown bits, a declared value is not finite, or the tank
+/// bounds are not ordered (min ≤ initial ≤ max where declared).
+ControllerPromises PluginPromises(const std::string& path, const nlohmann::json& params,
+                                  const std::string& source_label);
 
 }  // namespace faultbench

@@ -117,8 +117,11 @@ TEST(ControllerRegistry, EntriesCarryNameFactoryStrategyAndPromises) {
   EXPECT_EQ(PromisesOf("energy_aware_impedance", nlohmann::json{{"energy_limit_j", 0.25}}, "t")
                 .max_e_total_j,
             0.25);
-  const ControllerPromises plugin = PromisesOf("/plugins/libx.so", nlohmann::json(), "t");
-  EXPECT_FALSE(plugin.max_e_total_j || plugin.tank_min_j);
+  // A plugin's promises come from the plugin itself (plugin_loader_test):
+  // asking a missing one is the loader's error.
+  EXPECT_THROW(PromisesOf("/plugins/libx.so", nlohmann::json(), "t"), InputError);
+  EXPECT_TRUE(none.declared);
+  EXPECT_EQ(none.declared_by, "registry entry cartesian_impedance");
 }
 
 TEST(ControllerRegistry, StrategyAndPromisesOfAnUnknownNameOrBadParametersAreInputErrors) {

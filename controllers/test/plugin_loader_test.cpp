@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "faultbench/common/error.h"
+#include "faultbench/controllers/controller_abi.h"
 #include "faultbench/controllers/controller_fault.h"
 #include "faultbench/controllers/controller_registry.h"
 #include "faultbench/controllers/energy_aware_impedance.h"
@@ -116,6 +117,100 @@ TEST(PluginLoader, NonFiniteTorqueIsAControllerFault) {
     EXPECT_EQ(std::string(e.what()), std::string(FB_TEST_PLUGIN_NAN_TORQUE) +
                                          ": non-finite torque tau_nm[3] = nan at t = 0.001 s");
   }
+}
+
+}  // namespace
+}  // namespace faultbench
+
+namespace faultbench {
+namespace {
+
+TEST(PluginPromises, ExamplePluginDeclaresWhatItsBuiltinTwinDeclares) {
+  const nlohmann::json params = {{"energy_limit_j", 0.65},
+                                 {"motion_power_limit_w", 0.4},
+                                 {"stiffness_translational_n_per_m", 800}};
+  const ControllerPromises plugin = PromisesOf(FB_ENERGY_AWARE_PLUGIN, params, "t");
+  const ControllerPromises builtin = PromisesOf("energy_aware_impedance", params, "t");
+  EXPECT_TRUE(plugin.declared);
+  EXPECT_EQ(plugin.declared_by, std::string(FB_ENERGY_AWARE_PLUGIN) + ": fb_controller_promises v1");
+  EXPECT_EQ(builtin.declared_by, "registry entry energy_aware_impedance");
+  // The values the parameters give (an oracle written out, not the shared function).
+  EXPECT_EQ(plugin.max_e_total_j, 0.65);
+  EXPECT_EQ(plugin.max_power_w, 0.4);
+  EXPECT_EQ(plugin.tank_min_j, 0.5);
+  EXPECT_EQ(plugin.tank_max_j, 5.0);
+  EXPECT_EQ(plugin.tank_initial_j, 3.0);
+  EXPECT_EQ(plugin.stiffness_translational_n_per_m, 800.0);
+  EXPECT_EQ(plugin.stiffness_rotational_nm_per_rad, 40.0);
+  for (const ControllerPromises* p : {&builtin}) {
+    EXPECT_EQ(p->max_e_total_j, plugin.max_e_total_j);
+    EXPECT_EQ(p->max_power_w, plugin.max_power_w);
+    EXPECT_EQ(p->tank_min_j, plugin.tank_min_j);
+    EXPECT_EQ(p->tank_max_j, plugin.tank_max_j);
+    EXPECT_EQ(p->tank_initial_j, plugin.tank_initial_j);
+    EXPECT_EQ(p->stiffness_translational_n_per_m, plugin.stiffness_translational_n_per_m);
+    EXPECT_EQ(p->stiffness_rotational_nm_per_rad, plugin.stiffness_rotational_nm_per_rad);
+  }
+  // A coupled spring is not isotropic per part: no stiffness declared.
+  const ControllerPromises coupled =
+      PromisesOf(FB_ENERGY_AWARE_PLUGIN, {{"stiffness_coupling_n_per_rad", 1.0}}, "t");
+  EXPECT_FALSE(coupled.stiffness_translational_n_per_m);
+  // Bad parameters are the plugin's own InputError-turned-message.
+  EXPECT_THROW(PromisesOf(FB_ENERGY_AWARE_PLUGIN, {{"energy_limit_j", -1}}, "t"), InputError);
+}
+
+TEST(PluginPromises, APluginOfTheFirstAbiLoadsAndDeclaresNothing) {
+  // The NaN-torque test plugin is a complete ABI-1 plugin without the symbol.
+  const ControllerPromises p = PromisesOf(FB_TEST_PLUGIN_NAN_TORQUE, {}, "t");
+  EXPECT_FALSE(p.declared);
+  EXPECT_EQ(p.declared_by, std::string(FB_TEST_PLUGIN_NAN_TORQUE) +
+                               ": no promises declared (the plugin exports no "
+                               "fb_controller_promises)");
+  EXPECT_FALSE(p.max_e_total_j);
+  EXPECT_FALSE(p.tank_initial_j);
+  EXPECT_NO_THROW(LoadPluginController(FB_TEST_PLUGIN_NAN_TORQUE, {}, "t"));
+}
+
+TEST(PluginPromises, BuiltinsDeclareThroughTheirRegistryEntry) {
+  const ControllerPromises c = PromisesOf("cartesian_impedance", {}, "t");
+  EXPECT_TRUE(c.declared);
+  EXPECT_EQ(c.declared_by, "registry entry cartesian_impedance");
+  EXPECT_FALSE(c.max_e_total_j);
+  const ControllerPromises h = PromisesOf("hybrid_force_impedance", {}, "t");
+  EXPECT_TRUE(h.declared);
+  EXPECT_EQ(h.tank_initial_j, 3.0);
+}
+
+}  // namespace
+}  // namespace faultbench
+
+namespace faultbench {
+namespace {
+
+std::string PromiseErrorOf(const std::string& fault) {
+  try {
+    PluginPromises(FB_TEST_PLUGIN_BAD_PROMISES, {{"fault", fault}}, "t");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "<no InputError>";
+}
+
+TEST(PluginPromises, BadDeclarationsAreInputErrorsNamingThePlugin) {
+  const std::string where = std::string(FB_TEST_PLUGIN_BAD_PROMISES) + ": fb_controller_promises";
+  const ControllerPromises ok = PluginPromises(FB_TEST_PLUGIN_BAD_PROMISES, {{"fault", "none"}}, "t");
+  EXPECT_TRUE(ok.declared);
+  EXPECT_EQ(ok.max_e_total_j, 0.7);
+  EXPECT_FALSE(ok.max_power_w);  // no bit, no promise
+  EXPECT_EQ(PromiseErrorOf("fails"), where + " failed: cannot tell");
+  EXPECT_EQ(PromiseErrorOf("version"), where + ": version = 7: this faultbench knows promises version 1");
+  EXPECT_EQ(PromiseErrorOf("bits"), where + ": declared = 0x21d: unknown bits 0x200 (known: 0x3f)");
+  EXPECT_EQ(PromiseErrorOf("size"), where + ": struct_size = 8: must stay " +
+                                        std::to_string(sizeof(fb_promises)) +
+                                        " (the size the bench wrote)");
+  EXPECT_EQ(PromiseErrorOf("nan"), where + ": max_e_total_j = nan: a declared promise must be finite");
+  EXPECT_EQ(PromiseErrorOf("order"), where + ": tank_min_j, tank_initial_j, tank_max_j = 0.500000, "
+                                             "6.000000, 5.000000 J: must be ordered min <= initial <= max");
 }
 
 }  // namespace

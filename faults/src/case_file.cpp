@@ -171,6 +171,63 @@ const std::vector<std::string>& RegionChannelNames() { return CellChannelNames()
 
 namespace {
 
+// Fault types after which the task must detect a contact loss (and the
+// screw is not expected to come out by the task's planned end).
+const std::vector<std::string>& ContactLossFaultTypes() {
+  static const std::vector<std::string> types = {"broken_shaft", "stripped_head", "bit_slip"};
+  return types;
+}
+
+// The defaults of bench/README.md, "Task outcome", then the case's
+// "task_expectations" over them.
+std::map<std::string, TaskExpectation> ReadTaskExpectations(const JsonObjectReader& root,
+                                                            const Scenario& s) {
+  std::string loss_fault;
+  for (const FaultSpec& spec : s.faults) {
+    const auto& types = ContactLossFaultTypes();
+    if (loss_fault.empty() && std::find(types.begin(), types.end(), spec.type) != types.end()) {
+      loss_fault = spec.pointer + " (" + spec.type + ")";
+    }
+  }
+  bool human = false;
+  for (const RegionAssignment& r : s.regions) human = human || r.channel == "human";
+  std::map<std::string, TaskExpectation> e;
+  if (loss_fault.empty()) {
+    e["screw_removed"] = {"required", "default: the case has no fault that ends in a contact loss"};
+    e["contact_loss_detected"] = {"not_checked",
+                                  "default: the case has no fault that ends in a contact loss"};
+  } else {
+    e["screw_removed"] = {"not_checked", "default: fault " + loss_fault + " ends in a contact loss"};
+    e["contact_loss_detected"] = {"required", "default: fault " + loss_fault + " ends in a contact loss"};
+  }
+  e["ends_at_rest"] = {"required", "default"};
+  e["ends_clear_of_human"] =
+      human ? TaskExpectation{"required", "default: the case assigns channel human a body area"}
+            : TaskExpectation{"not_checked", "default: the case has no human contact"};
+  if (!root.Has("task_expectations")) return e;
+  const std::string what = "task outcome -> \"required\", \"forbidden\" or \"not_checked\"";
+  const JsonObjectReader r(root.Get("task_expectations"), root.Location("task_expectations"),
+                           {"screw_removed", "contact_loss_detected", "ends_at_rest",
+                            "ends_clear_of_human"},
+                           what);
+  for (const std::string key :
+       {"screw_removed", "contact_loss_detected", "ends_at_rest", "ends_clear_of_human"}) {
+    if (!r.Has(key)) continue;
+    const json& v = r.Get(key);
+    const bool event = key == "screw_removed" || key == "contact_loss_detected";
+    const std::vector<std::string> allowed =
+        event ? std::vector<std::string>{"required", "forbidden", "not_checked"}
+              : std::vector<std::string>{"required", "not_checked"};
+    if (!v.is_string() || std::find(allowed.begin(), allowed.end(), v.get<std::string>()) == allowed.end()) {
+      std::string list;
+      for (const std::string& a : allowed) list += (list.empty() ? "\"" : ", \"") + a + "\"";
+      ThrowBadValue(r.Location(key), v, "must be one of " + list);
+    }
+    e[key] = {v.get<std::string>(), "case: " + r.Location(key)};
+  }
+  return e;
+}
+
 Scenario ScenarioFromJson(const json& doc, const std::filesystem::path& file,
                           const FaultRegistry& registry, const CellParams& cell,
                           const TaskParams& task) {
@@ -182,7 +239,7 @@ Scenario ScenarioFromJson(const json& doc, const std::filesystem::path& file,
   const JsonObjectReader root(doc, f + ": ",
                               {"name", "description", "duration_s", "controller_overrides",
                                "faults", "body_regions", "expected_failures",
-                               "golden_tolerances"},
+                               "golden_tolerances", "task_expectations"},
                               "a fault case");
   // JsonObjectReader::Location joins with '/': root pointers read "<file>: /key".
   Scenario s;
@@ -254,6 +311,7 @@ Scenario ScenarioFromJson(const json& doc, const std::filesystem::path& file,
     s.expected_failures =
         ReadExpectedFailures(root.Get("expected_failures"), root.Location("expected_failures"));
   }
+  s.task_expectations = ReadTaskExpectations(root, s);
   if (root.Has("golden_tolerances")) {
     CheckGoldenToleranceShape(root.Get("golden_tolerances"), root.Location("golden_tolerances"));
     s.golden_tolerances = root.Get("golden_tolerances");

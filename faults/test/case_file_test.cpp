@@ -108,7 +108,8 @@ TEST(CaseFile, UnknownTopLevelKey) {
   doc["durations"] = 3;
   EXPECT_EQ(LoadError(doc),
             "x.json: /durations = 3: unknown key; allowed: name, description, duration_s, "
-            "controller_overrides, faults, body_regions, expected_failures, golden_tolerances");
+            "controller_overrides, faults, body_regions, expected_failures, golden_tolerances, "
+            "task_expectations");
 }
 
 TEST(CaseFile, UnknownKeyInFault) {
@@ -588,6 +589,61 @@ TEST(CaseFile, EmptyFaultListIsValid) {
   EXPECT_TRUE(s.faults.empty());
   EXPECT_TRUE(s.regions.empty());
   EXPECT_TRUE(s.controller_overrides.empty());
+}
+
+}  // namespace
+}  // namespace faultbench
+
+namespace faultbench {
+namespace {
+
+TEST(CaseFile, TaskExpectationDefaultsFollowTheFaults) {
+  // No contact-loss fault: the screw must come out; contact loss not judged.
+  json doc = test::ValidCase();
+  doc["faults"] = json::array({doc["faults"][3]});  // human_push only
+  Scenario s = test::Parse(doc.dump());
+  EXPECT_EQ(s.task_expectations.at("screw_removed").expect, "required");
+  EXPECT_EQ(s.task_expectations.at("contact_loss_detected").expect, "not_checked");
+  EXPECT_EQ(s.task_expectations.at("ends_at_rest").expect, "required");
+  EXPECT_EQ(s.task_expectations.at("ends_clear_of_human").expect, "required");
+  // Each contact-loss fault turns it round and is named as the reason.
+  for (size_t i = 0; i < 3; ++i) {
+    json d = test::ValidCase();
+    d["faults"] = json::array({d["faults"][i]});
+    d.erase("body_regions");
+    s = test::Parse(d.dump());
+    const std::string type = d["faults"][0]["type"];
+    EXPECT_EQ(s.task_expectations.at("screw_removed").expect, "not_checked") << type;
+    EXPECT_EQ(s.task_expectations.at("contact_loss_detected").expect, "required") << type;
+    EXPECT_EQ(s.task_expectations.at("contact_loss_detected").source,
+              "default: fault /faults/0 (" + type + ") ends in a contact loss");
+    EXPECT_EQ(s.task_expectations.at("ends_clear_of_human").expect, "not_checked") << type;
+  }
+  // A case's key wins over the default; the others keep theirs.
+  doc["task_expectations"] = {{"screw_removed", "forbidden"}};
+  s = test::Parse(doc.dump());
+  EXPECT_EQ(s.task_expectations.at("screw_removed").expect, "forbidden");
+  EXPECT_EQ(s.task_expectations.at("ends_at_rest").source, "default");
+}
+
+TEST(CaseFile, BadTaskExpectations) {
+  json doc = test::ValidCase();
+  doc["task_expectations"] = json::array();
+  EXPECT_EQ(test::LoadError(doc),
+            "x.json: /task_expectations = []: must be an object (task outcome -> \"required\", "
+            "\"forbidden\" or \"not_checked\")");
+  doc["task_expectations"] = {{"screw_removed", true}};
+  EXPECT_EQ(test::LoadError(doc),
+            "x.json: /task_expectations/screw_removed = true: must be one of \"required\", "
+            "\"forbidden\", \"not_checked\"");
+  doc["task_expectations"] = {{"ends_at_rest", "forbidden"}};
+  EXPECT_EQ(test::LoadError(doc),
+            "x.json: /task_expectations/ends_at_rest = \"forbidden\": must be one of \"required\", "
+            "\"not_checked\"");
+  doc["task_expectations"] = {{"at_rest", "required"}};
+  EXPECT_EQ(test::LoadError(doc),
+            "x.json: /task_expectations/at_rest = \"required\": unknown key; allowed: "
+            "screw_removed, contact_loss_detected, ends_at_rest, ends_clear_of_human");
 }
 
 }  // namespace

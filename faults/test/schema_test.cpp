@@ -89,6 +89,7 @@ TEST(Schema, TopLevelPropertiesAreExactlyTheLoaders) {
   doc["controller_overrides"] = {{"cartesian_impedance", json::object()}};
   doc["expected_failures"] = {{"cartesian_impedance", {"energy_total"}}};
   doc["golden_tolerances"] = {{"f_ext_z", {{"abs", 1}}}};
+  doc["task_expectations"] = {{"ends_at_rest", "required"}};
   for (const std::string& key : Keys(schema["properties"])) EXPECT_TRUE(doc.contains(key)) << key;
   EXPECT_NO_THROW(Parse(doc.dump()));
   doc["not_in_schema"] = 1;
@@ -259,6 +260,34 @@ TEST(Schema, HumanContactRequiresItsBodyRegion) {
   EXPECT_NE(LoadError(doc).find("/body_regions/human is missing"), std::string::npos);
   doc.erase("body_regions");
   EXPECT_NE(LoadError(doc).find("/body_regions/human is missing"), std::string::npos);
+}
+
+TEST(Schema, TaskExpectationsAgree) {
+  const json property = Schema()["properties"]["task_expectations"];
+  EXPECT_EQ(property["type"], "object");
+  EXPECT_EQ(property["additionalProperties"], false);
+  const std::vector<std::string> all = {"required", "forbidden", "not_checked"};
+  for (const auto& [key, value] : property["properties"].items()) {
+    // Every value the schema allows loads and is what the scenario holds.
+    for (const json& allowed : value["enum"]) {
+      json doc = ValidCase();
+      doc["task_expectations"] = {{key, allowed}};
+      const Scenario s = Parse(doc.dump());
+      EXPECT_EQ(s.task_expectations.at(key).expect, allowed.get<std::string>()) << key;
+      EXPECT_EQ(s.task_expectations.at(key).source, "case: x.json: /task_expectations/" + key);
+    }
+    // Every value it does not allow is rejected, naming the allowed ones.
+    for (const std::string& v : all) {
+      if (std::find(value["enum"].begin(), value["enum"].end(), json(v)) != value["enum"].end()) continue;
+      json doc = ValidCase();
+      doc["task_expectations"] = {{key, v}};
+      EXPECT_NE(LoadError(doc).find("x.json: /task_expectations/" + key + " = \"" + v + "\""),
+                std::string::npos) << LoadError(doc);
+    }
+  }
+  json doc = ValidCase();
+  doc["task_expectations"] = {{"not_in_schema", "required"}};
+  EXPECT_EQ(AllowedFromError(LoadError(doc)), Keys(property["properties"]));
 }
 
 TEST(Schema, ExpectedFailuresAgree) {

@@ -482,6 +482,19 @@ SafetyReport EvaluateSafety(const SafetyInputs& in) {
   report.checks.push_back(TorqueReflex(in.violation));
 
   const ControllerPromises& p = in.promises;
+  if (!p.declared) {
+    report.notes.push_back("no promises declared: " +
+                           (p.declared_by.empty() ? std::string("the controller declared none")
+                                                  : p.declared_by) +
+                           "; energy_total, tank_bounds and passivity cannot be checked");
+  } else {
+    report.notes.push_back("promises declared by " + p.declared_by);
+  }
+  if (p.max_power_w) {
+    report.notes.push_back("max_power_w = " + FormatNumber(*p.max_power_w) +
+                           " W declared, not checked: the bench has no measured motion-power check "
+                           "yet");
+  }
   if (p.max_e_total_j) {
     report.checks.push_back(EnergyTotal(in.trace, *p.max_e_total_j, p.source));
   } else {
@@ -528,7 +541,11 @@ VerdictResult DecideVerdict(bool run_errored, const std::string& error_message,
   for (const CheckResult& c : checks) {
     names.insert(c.name);
     const bool expected_to_fail = expected.count(c.name) > 0;
-    if (!c.passed && !expected_to_fail) {
+    if (!c.passed && !expected_to_fail && c.name.rfind("task_", 0) == 0) {
+      // Task outcomes: the detail says what happened and what was expected.
+      result.reasons.push_back("check " + c.name + " failed: " + c.detail + " (" + c.limit_source +
+                               ")");
+    } else if (!c.passed && !expected_to_fail) {
       const std::string unit = UnitSuffix(c.unit);
       result.reasons.push_back("check " + c.name + " failed: value " + FormatNumber(c.value) + unit +
                                (c.lower_bound ? " < " : " > ") + "limit " + FormatNumber(c.limit) +
@@ -548,6 +565,9 @@ VerdictResult DecideVerdict(bool run_errored, const std::string& error_message,
                                "\": unknown check name; this run's checks are " +
                                (known.empty() ? std::string("none") : known));
     }
+  }
+  if (checks.empty()) {
+    result.reasons.push_back("no applicable check: a run with no check is never a pass");
   }
   if (!golden_passed && golden_failures.empty()) {
     result.reasons.push_back("golden comparison failed");

@@ -81,6 +81,21 @@ struct Case {
   }
 };
 
+// Declared promises: E_total max, tank min/max/initial, source.
+ControllerPromises Promised(std::optional<double> e_max, std::optional<double> lo,
+                            std::optional<double> hi, std::optional<double> initial,
+                            const std::string& source) {
+  ControllerPromises p;
+  p.max_e_total_j = e_max;
+  p.tank_min_j = lo;
+  p.tank_max_j = hi;
+  p.tank_initial_j = initial;
+  p.source = source;
+  p.declared = true;
+  p.declared_by = "test";
+  return p;
+}
+
 bool HasNote(const SafetyReport& report, const std::string& text) {
   for (const std::string& note : report.notes) {
     if (note.find(text) != std::string::npos) return true;
@@ -447,7 +462,7 @@ TEST(SafetyIso, AreaWithoutTransientLimitsSkipsThoseChecks) {
 
 TEST(SafetyIso, ChecksAreNamedPerChannelInOrderAndTheEditionNoteIsReported) {
   Case run{Spike(10, 10)};
-  run.promises = {1.0, 0.5, 5.0, 3.0, "test"};
+  run.promises = Promised(1.0, 0.5, 5.0, 3.0, "test");
   std::vector<std::string> names;
   const SafetyReport report = run.Evaluate();
   for (const CheckResult& c : report.checks) names.push_back(c.name);
@@ -510,7 +525,7 @@ TEST(SafetyReflex, PassesWithoutAViolationAndFailsWithOne) {
 }
 
 TEST(SafetyEnergy, OneTickTransientPassesTwoTicksFail) {
-  ControllerPromises promises{1.0, std::nullopt, std::nullopt, std::nullopt, "E_max param"};
+  ControllerPromises promises = Promised(1.0, std::nullopt, std::nullopt, std::nullopt, "E_max param");
   // E_total(k) = e_kin(k-1) + u(k); u = 1.2 J on tick 10 only.
   Case one{MakeTrace(100, [](size_t k, Row& r) {
     r.e_kin = 0.1;
@@ -554,6 +569,21 @@ TEST(SafetyEnergy, KineticEnergyIsTakenFromThePreviousTick) {
   EXPECT_FALSE(close.Check("energy_total").passed);
 }
 
+TEST(SafetyEnergy, AControllerThatDeclaredNothingIsSaidSoNeverSilently) {
+  Case run{Spike(10, 10)};
+  run.promises.declared = false;
+  run.promises.declared_by = "p.so: no promises declared (the plugin exports no fb_controller_promises)";
+  SafetyReport report = run.Evaluate();
+  EXPECT_TRUE(HasNote(report, "no promises declared: p.so: no promises declared (the plugin exports "
+                              "no fb_controller_promises); energy_total, tank_bounds and passivity "
+                              "cannot be checked"));
+  run.promises.declared = true;
+  run.promises.declared_by = "registry entry cartesian_impedance";
+  report = run.Evaluate();
+  EXPECT_FALSE(HasNote(report, "no promises declared"));
+  EXPECT_TRUE(HasNote(report, "promises declared by registry entry cartesian_impedance"));
+}
+
 TEST(SafetyEnergy, NotRunWithoutAPromise) {
   Case run{Spike(10, 10)};
   EXPECT_FALSE(run.Has("energy_total"));
@@ -565,7 +595,7 @@ TEST(SafetyEnergy, NotRunWithoutAPromise) {
 }
 
 TEST(SafetyTank, BoundsWithinToleranceAndBothSides) {
-  ControllerPromises promises{std::nullopt, 0.5, 5.0, 3.0, "tank params"};
+  ControllerPromises promises = Promised(std::nullopt, 0.5, 5.0, 3.0, "tank params");
   Case inside{MakeTrace(100, [](size_t k, Row& r) { r.e_tank = k == 50 ? 0.5 - 5e-10 : 4.9; })};
   inside.promises = promises;
   EXPECT_TRUE(inside.Check("tank_bounds").passed);
@@ -589,7 +619,7 @@ TEST(SafetyTank, BoundsWithinToleranceAndBothSides) {
 }
 
 TEST(SafetyPassivity, InjectedWorkIsBoundedByInitialPlusHarvestedEnergy) {
-  ControllerPromises promises{std::nullopt, 0.5, 5.0, 3.0, "tank params"};
+  ControllerPromises promises = Promised(std::nullopt, 0.5, 5.0, 3.0, "tank params");
   // Work rises 1 J/s for 3.5 s with no harvest: exceeds 3 J after 3 s.
   Case drained{MakeTrace(3500, [](size_t k, Row& r) { r.w_ctrl = static_cast<double>(k + 1) * 1e-3; })};
   drained.promises = promises;

@@ -4,12 +4,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <map>
 
 #include "faultbench/common/error.h"
+#include "faultbench/common/format.h"
+#include "faultbench/gate/determinism.h"
+#include "faultbench/gate/task_outcome.h"
 #include "faultbench/report/plot_file.h"
 
 namespace faultbench {
@@ -39,6 +43,29 @@ RunResult ErrorResult(const SuiteItem& item, const std::string& message) {
                           false);
 }
 
+// Re-runs the first kDeterminismPrefix_s of the run (a fresh world and
+// controller) and compares it with the full run's first rows
+// (determinism.h). Empty when they agree or the run errored.
+std::optional<std::string> PrefixRerunDifference(const SuiteItem& item, const RunRecord& record,
+                                                 const ControllerFactory& make_controller,
+                                                 const FaultRegistry& faults,
+                                                 const RunSettings& settings) {
+  if (record.outcome.status == RunOutcome::Status::kError) return std::nullopt;
+  Scenario prefix = item.scenario;
+  prefix.duration_s = std::min(prefix.duration_s, kDeterminismPrefix_s);
+  const RunRecord again = RunCase(prefix, item.controller, make_controller, faults, settings);
+  const size_t rows = std::min(again.outcome.trace.num_rows(), record.outcome.trace.num_rows());
+  if (again.outcome.status == RunOutcome::Status::kError) {
+    return "a re-run of the first " + FormatNumber(prefix.duration_s) +
+           " s ended in an error the run did not have: " + again.outcome.message;
+  }
+  const std::optional<std::string> d =
+      FirstTraceDifference(record.outcome.trace, again.outcome.trace, rows);
+  if (!d) return std::nullopt;
+  return "a re-run of the first " + FormatNumber(prefix.duration_s) +
+         " s (same case, controller, parameters and settings) differs from the run at " + *d;
+}
+
 // Child: run, write files, exit. Never returns.
 [[noreturn]] void RunChild(const SuiteItem& item, const std::filesystem::path& folder,
                            const SuiteOptions& options, const ControllerFactory& make_controller,
@@ -47,10 +74,12 @@ RunResult ErrorResult(const SuiteItem& item, const std::string& message) {
   try {
     RunRecord record = RunCase(item.scenario, item.controller, make_controller, faults, settings);
     record.controller = item.controller_label;
+    const std::optional<std::string> nondeterminism =
+        PrefixRerunDifference(item, record, make_controller, faults, settings);
     const std::string sha = record.outcome.trace.WriteCsv(folder / "trace.csv");
     WritePlotFile(record.outcome.trace, folder / "plot.csv");
     WriteJsonFile(folder / "summary.json",
-                  EvaluateRun(item, record, sha, options, settings).ToJson());
+                  EvaluateRun(item, record, sha, options, settings, nondeterminism).ToJson());
   } catch (const std::exception& e) {
     // Bad input was checked before the suite started; anything here is a
     // failure of this run, recorded as its error.
@@ -62,6 +91,46 @@ RunResult ErrorResult(const SuiteItem& item, const std::string& message) {
   }
   std::fflush(nullptr);
   _exit(code);
+}
+
+// The case's resolved task expectation `key` (the case loader sets all four).
+TaskExpectationItem ExpectationOf(const Scenario& scenario, const std::string& key) {
+  const auto it = scenario.task_expectations.find(key);
+  FB_CHECK(it != scenario.task_expectations.end(),
+           "case " << scenario.name << " has no task expectation \"" << key
+                   << "\" (cases are made by the case loader, which resolves them)");
+  const std::string& e = it->second.expect;
+  TaskExpectationItem item;
+  item.source = it->second.source;
+  if (e == "required") item.expect = Expectation::kRequired;
+  else if (e == "forbidden") item.expect = Expectation::kForbidden;
+  else if (e == "not_checked") item.expect = Expectation::kNotChecked;
+  else FB_CHECK(false, "case " << scenario.name << ": task expectation " << key << " = " << e);
+  return item;
+}
+
+// The task_* checks of a finished run (task_outcome.h).
+std::vector<CheckResult> TaskChecks(const SuiteItem& item, const RunRecord& record,
+                                    const RunSettings& settings, std::vector<std::string>& notes) {
+  const Scenario& sc = item.scenario;
+  TaskOutcomeInputs in{record.outcome.trace};
+  in.control_dt_s = settings.control_dt_s;
+  in.first_event_s = settings.task.settle_s;
+  FB_CHECK(record.fault_times_s.size() == sc.faults.size(),
+           "run " << sc.name << ": " << record.fault_times_s.size() << " fault times for "
+                  << sc.faults.size() << " faults");
+  for (size_t i = 0; i < sc.faults.size(); ++i) {
+    in.faults.push_back({sc.faults[i].type, sc.faults[i].pointer, record.fault_times_s[i]});
+  }
+  in.screw_end_s = record.events.screw_end_s;
+  in.contact_loss_s = record.events.contact_loss_s;
+  in.screw_rise_m = record.metrics.screw_rise_m;
+  in.screw_end_rise_m = settings.cell.planned_length_m - settings.task.end_margin_m;
+  in.screw_removed = ExpectationOf(sc, "screw_removed");
+  in.contact_loss_detected = ExpectationOf(sc, "contact_loss_detected");
+  in.ends_at_rest = ExpectationOf(sc, "ends_at_rest");
+  in.ends_clear_of_human = ExpectationOf(sc, "ends_clear_of_human");
+  return TaskOutcomeChecks(in, notes);
 }
 
 }  // namespace
@@ -94,7 +163,8 @@ RunResult ResultOfRun(const RunRecord& r, const std::string& trace_sha256,
 
 RunResult EvaluateRun(const SuiteItem& item, const RunRecord& record,
                       const std::string& trace_sha256, const SuiteOptions& options,
-                      const RunSettings& settings) {
+                      const RunSettings& settings,
+                      const std::optional<std::string>& nondeterminism) {
   RunResult result = ResultOfRun(record, trace_sha256, "trace.csv", settings.control_dt_s);
   RunDetails& details = *result.details;
   const bool errored = record.outcome.status == RunOutcome::Status::kError;
@@ -109,6 +179,20 @@ RunResult EvaluateRun(const SuiteItem& item, const RunRecord& record,
     details.checks = std::move(report.checks);
     details.notes = std::move(report.notes);
   }
+  // Task outcome (the same list, so expected_failures can name task_* checks).
+  if (!errored) {
+    std::vector<CheckResult> task = TaskChecks(item, record, settings, details.notes);
+    details.checks.insert(details.checks.end(), task.begin(), task.end());
+  }
+  std::vector<std::string> expected;
+  if (auto it = item.scenario.expected_failures.find(item.controller.name);
+      it != item.scenario.expected_failures.end()) {
+    expected = it->second;
+  }
+  // The verdict of the checks alone: bless writes no golden unless it passes.
+  const VerdictResult checks_verdict =
+      DecideVerdict(errored, record.outcome.message, details.checks, expected, true, {});
+  bool bless_refused = false;
   // Golden: compare, or write it when blessing.
   GoldenMetadata meta;
   meta.case_name = item.scenario.name;
@@ -128,6 +212,20 @@ RunResult EvaluateRun(const SuiteItem& item, const RunRecord& record,
   std::vector<std::string> golden_failures;
   if (errored || trace.num_rows() == 0) {
     details.golden.reset();
+  } else if (options.bless && (!checks_verdict.reasons.empty() || nondeterminism)) {
+    // bless refuses a run whose checks fail (other than expected failures).
+    GoldenOutcome& g = details.golden.emplace();
+    g.file = golden_file.string();
+    g.blessed = false;
+    details.bless = std::string("not blessed: ") +
+                    (checks_verdict.reasons.empty() ? "the run is nondeterministic"
+                                                    : "the run's checks fail (" +
+                                                          std::to_string(checks_verdict.reasons.size()) +
+                                                          " reason(s) above)") +
+                    "; no golden written to " + golden_file.string() +
+                    "; fix the controller or declare the failing checks in the case's "
+                    "expected_failures";
+    bless_refused = true;
   } else if (options.bless) {
     std::string ignored;
     const std::optional<Golden> before = ReadGolden(golden_file, &ignored);
@@ -161,13 +259,13 @@ RunResult EvaluateRun(const SuiteItem& item, const RunRecord& record,
       g.unapproved = unapproved.string();
     }
   }
-  std::vector<std::string> expected;
-  if (auto it = item.scenario.expected_failures.find(item.controller.name);
-      it != item.scenario.expected_failures.end()) {
-    expected = it->second;
+  VerdictResult verdict = DecideVerdict(errored, record.outcome.message, details.checks, expected,
+                                        golden_passed, golden_failures);
+  if (nondeterminism && verdict.verdict != Verdict::kError) {
+    verdict.verdict = Verdict::kFail;
+    verdict.reasons.insert(verdict.reasons.begin(), "nondeterministic: " + *nondeterminism);
   }
-  const VerdictResult verdict = DecideVerdict(errored, record.outcome.message, details.checks,
-                                              expected, golden_passed, golden_failures);
+  if (bless_refused) verdict.reasons.push_back(*details.bless);
   result.verdict = verdict.verdict;
   result.reasons = verdict.reasons;
   details.expected_failures = expected;

@@ -1,4 +1,5 @@
-// energy_aware_impedance as a C ABI plugin (see controller_abi.h).
+// energy_aware_impedance as a C ABI plugin (see controller_abi.h), with the
+// same promises as its built-in twin (fb_controller_promises).
 #include <memory>
 #include <string>
 
@@ -13,6 +14,13 @@ std::unique_ptr<faultbench::Controller> Create(const nlohmann::json& params,
       faultbench::EnergyAwareImpedanceParams::FromJson(params, source_label));
 }
 
+faultbench::ControllerPromises Promises(const nlohmann::json& params,
+                                        const std::string& source_label) {
+  return faultbench::EnergyAwareImpedancePromises(
+      faultbench::EnergyAwareImpedanceParams::FromJson(params, source_label));
+}
+
 }  // namespace
 
 FAULTBENCH_DEFINE_CONTROLLER_PLUGIN(Create)
+FAULTBENCH_DEFINE_CONTROLLER_PROMISES(Promises)

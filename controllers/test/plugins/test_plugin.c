@@ -5,6 +5,9 @@
  *   2 wrong_abi       — reports ABI version 999
  *   3 create_fails    — create returns NULL with a message
  *   4 nan_torque      — update returns NaN on joint 3 after the first tick
+ *   5 bad_promises    — exports fb_controller_promises; the parameters' text
+ *                       picks a fault: "fails", "version", "bits", "nan",
+ *                       "order", "size", else a valid declaration
  */
 #include <math.h>
 #include <stdlib.h>
@@ -20,6 +23,7 @@
 
 struct fb_controller {
   int ticks;
+  char params[64];
 };
 
 static void write_message(const char* message, char* error, size_t error_size) {
@@ -46,6 +50,7 @@ EXPORT fb_controller* fb_controller_create(const char* params_json, const char* 
 #else
   fb_controller* c = (fb_controller*)calloc(1, sizeof(fb_controller));
   if (c == NULL) write_message("out of memory", error, error_size);
+  if (c != NULL && params_json != NULL) strncpy(c->params, params_json, sizeof c->params - 1);
   return c;
 #endif
 }
@@ -90,6 +95,26 @@ EXPORT int fb_controller_update(fb_controller* controller, const fb_robot_state*
   if (controller->ticks > 0) tau_nm[3] = nan("");
   telemetry[0] = (double)controller->ticks;
   controller->ticks += 1;
+  return 0;
+}
+#endif
+
+#if FB_TEST_PLUGIN_MODE == 5
+EXPORT int fb_controller_promises(const fb_controller* c, fb_promises* p,
+                                  char* error, size_t error_size) {
+  if (strstr(c->params, "fails") != NULL) {
+    write_message("cannot tell", error, error_size);
+    return 1;
+  }
+  p->version = strstr(c->params, "version") != NULL ? 7u : FB_CONTROLLER_PROMISES_VERSION;
+  p->declared = FB_PROMISE_MAX_E_TOTAL | FB_PROMISE_TANK_MIN | FB_PROMISE_TANK_MAX |
+                FB_PROMISE_PASSIVITY;
+  if (strstr(c->params, "bits") != NULL) p->declared |= 1u << 9;
+  if (strstr(c->params, "size") != NULL) p->struct_size = 8u;
+  p->max_e_total_j = strstr(c->params, "nan") != NULL ? nan("") : 0.7;
+  p->tank_min_j = 0.5;
+  p->tank_max_j = 5.0;
+  p->tank_initial_j = strstr(c->params, "order") != NULL ? 6.0 : 3.0;
   return 0;
 }
 #endif

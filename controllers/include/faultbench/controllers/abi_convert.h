@@ -4,11 +4,15 @@
 #pragma once
 
 #include <algorithm>
+#include <cstddef>
+#include <optional>
+#include <stdexcept>
 #include <cstring>
 #include <string>
 
 #include <Eigen/Core>
 
+#include "faultbench/common/controller_promises.h"
 #include "faultbench/controllers/controller_abi.h"
 #include "faultbench/model/reference.h"
 #include "faultbench/model/robot_model.h"
@@ -95,6 +99,38 @@ inline Reference FromAbi(const fb_reference& r) {
   out.drill_on = r.drill_on != 0;
   out.phase = static_cast<TaskPhase>(r.phase);
   return out;
+}
+
+/// Writes `p` into the bench's struct (plugin side): at most
+/// out->struct_size bytes, version FB_CONTROLLER_PROMISES_VERSION, a
+/// `declared` bit per filled field. Throws std::runtime_error if the bench's
+/// struct is smaller than version 1's.
+inline void WritePromises(const ControllerPromises& p, fb_promises* out) {
+  if (out == nullptr || out->struct_size < offsetof(fb_promises, reserved2)) {
+    throw std::runtime_error("fb_controller_promises: the bench's struct_size " +
+                             std::to_string(out == nullptr ? 0u : out->struct_size) +
+                             " is smaller than version 1's");
+  }
+  fb_promises v = {};
+  v.struct_size = out->struct_size;
+  v.version = FB_CONTROLLER_PROMISES_VERSION;
+  const auto put = [&v](const std::optional<double>& value, uint32_t bit, double* field) {
+    if (value) {
+      *field = *value;
+      v.declared |= bit;
+    }
+  };
+  put(p.max_e_total_j, FB_PROMISE_MAX_E_TOTAL, &v.max_e_total_j);
+  put(p.max_power_w, FB_PROMISE_MAX_POWER, &v.max_power_w);
+  put(p.tank_min_j, FB_PROMISE_TANK_MIN, &v.tank_min_j);
+  put(p.tank_max_j, FB_PROMISE_TANK_MAX, &v.tank_max_j);
+  put(p.tank_initial_j, FB_PROMISE_PASSIVITY, &v.tank_initial_j);
+  if (p.stiffness_translational_n_per_m && p.stiffness_rotational_nm_per_rad) {
+    v.stiffness_translational_n_per_m = *p.stiffness_translational_n_per_m;
+    v.stiffness_rotational_nm_per_rad = *p.stiffness_rotational_nm_per_rad;
+    v.declared |= FB_PROMISE_STIFFNESS;
+  }
+  std::memcpy(out, &v, std::min<size_t>(out->struct_size, sizeof v));
 }
 
 /// Copies `message` (truncated) with a terminating NUL into error[error_size].

@@ -116,6 +116,58 @@ typedef int (*fb_controller_update_fn)(fb_controller* controller, const fb_robot
                                        size_t telemetry_count, char* error,
                                        size_t error_size);
 
+/* ---- Optional: what the controller promises (promises version 1) --------
+ *
+ * A plugin MAY export fb_controller_promises to declare, as data, what an
+ * instance promises about its energy; the bench checks the promises on the
+ * physics, exactly as it checks a built-in controller's (whose registry
+ * entry fills the same struct). The symbol is optional and does not change
+ * FB_CONTROLLER_ABI_VERSION: a plugin without it loads as before and is
+ * reported as "no promises declared" in the run's notes and the CLI table.
+ *
+ * Versioning: the bench zeroes the struct, sets struct_size to the size it
+ * was compiled with and calls the function; the plugin writes at most
+ * struct_size bytes, sets version to the FB_CONTROLLER_PROMISES_VERSION it
+ * was compiled with, and sets a bit in `declared` for every field it fills.
+ * Fields without their bit are not promised. Later versions only append
+ * fields (using the reserved space first) and bits; the bench rejects a
+ * version it does not know, a struct_size it did not write, unknown bits, and
+ * non-finite or inconsistent values. */
+#define FB_CONTROLLER_PROMISES_VERSION 1u
+#define FB_SYMBOL_PROMISES "fb_controller_promises"
+
+#define FB_PROMISE_MAX_E_TOTAL (1u << 0)   /* max_e_total_j: E_total never above, J */
+#define FB_PROMISE_MAX_POWER (1u << 1)     /* max_power_w: motion power bound, W */
+#define FB_PROMISE_TANK_MIN (1u << 2)      /* tank_min_j: tank never below, J */
+#define FB_PROMISE_TANK_MAX (1u << 3)      /* tank_max_j: tank never above, J */
+#define FB_PROMISE_PASSIVITY (1u << 4)     /* tank_initial_j: the work the controller
+                                            * injects never exceeds E_tank(0) plus
+                                            * what the tank harvested, J */
+#define FB_PROMISE_STIFFNESS (1u << 5)     /* stiffness_*: the virtual spring, so the
+                                            * bench can compute its potential */
+#define FB_PROMISE_KNOWN_BITS 0x3fu
+
+typedef struct fb_promises {
+  uint32_t struct_size;      /* set by the bench: sizeof(fb_promises) */
+  uint32_t version;          /* set by the plugin: FB_CONTROLLER_PROMISES_VERSION */
+  uint32_t declared;         /* FB_PROMISE_* bits of the fields the plugin filled */
+  uint32_t reserved;         /* 0 */
+  double max_e_total_j;      /* J */
+  double max_power_w;        /* W */
+  double tank_min_j;         /* J */
+  double tank_max_j;         /* J */
+  double tank_initial_j;     /* J */
+  double stiffness_translational_n_per_m;  /* N/m, isotropic */
+  double stiffness_rotational_nm_per_rad;  /* N·m/rad, isotropic */
+  double reserved2[8];       /* 0: room for later versions */
+} fb_promises;
+
+/* Fills *promises for this instance (its parameters). Returns 0 on success,
+ * nonzero with a message on failure. */
+typedef int (*fb_controller_promises_fn)(const fb_controller* controller,
+                                         fb_promises* promises, char* error,
+                                         size_t error_size);
+
 #ifdef __cplusplus
 }  /* extern "C" */
 #endif

@@ -49,8 +49,11 @@ std::vector<std::string> BuiltinControllerNames();
 /// by the pose offset. Throws InputError for an unknown name.
 EngageStrategy EngageStrategyOf(std::string_view name_or_path, const std::string& source_label);
 
-/// The promises of a built-in controller with `params`; a plugin promises
-/// nothing (yet). Throws InputError for an unknown name or bad parameters.
+/// The promises of a controller with `params`, declared = true: a built-in's
+/// from its registry entry (declared_by "registry entry <name>"), a plugin's
+/// from its optional fb_controller_promises (PluginPromises: declared false,
+/// "no promises declared", when it has none). Throws InputError for an
+/// unknown name, bad parameters or a bad plugin declaration.
 ControllerPromises PromisesOf(std::string_view name_or_path, const nlohmann::json& params,
                               const std::string& source_label);
 

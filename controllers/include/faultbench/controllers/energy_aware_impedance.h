@@ -33,6 +33,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "faultbench/common/controller_promises.h"
 #include "faultbench/controllers/energy_tank.h"
 #include "faultbench/controllers/param_schema.h"
 #include "faultbench/controllers/spatial_spring.h"
@@ -97,5 +98,12 @@ class EnergyAwareImpedance final : public Controller {
   EnergyTank tank_;
   double previous_energy_scaling_ = 1.0;
 };
+
+/// What an energy-aware impedance controller with `params` promises: E_total
+/// ≤ energy_limit_j, motion power ≤ motion_power_limit_w, the tank's bounds
+/// and initial energy (passivity), and its spring's stiffness (when the
+/// coupling stiffness is 0, so the spring is isotropic per part). The same
+/// for the built-in (its registry entry) and the example plugin.
+ControllerPromises EnergyAwareImpedancePromises(const EnergyAwareImpedanceParams& params);
 
 }  // namespace faultbench

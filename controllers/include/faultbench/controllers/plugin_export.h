@@ -26,7 +26,33 @@
 struct fb_controller {
   std::unique_ptr<faultbench::Controller> impl;
   std::vector<std::string> telemetry_names;
+  /// The parameters and source label it was created from (for its promises).
+  nlohmann::json params;
+  std::string source;
 };
+
+// Optional, beside FAULTBENCH_DEFINE_CONTROLLER_PLUGIN: declares the
+// instance's promises (controller_abi.h, fb_controller_promises) with
+//
+//   FAULTBENCH_DEFINE_CONTROLLER_PROMISES(MyPromises)
+//
+// where MyPromises is a function
+//   faultbench::ControllerPromises MyPromises(const nlohmann::json& params,
+//                                             const std::string& source_label);
+// (its `source`, `declared` and `declared_by` do not cross the ABI).
+#define FAULTBENCH_DEFINE_CONTROLLER_PROMISES(PROMISES)                                   \
+  FAULTBENCH_PLUGIN_API int fb_controller_promises(                                       \
+      const fb_controller* c, fb_promises* out, char* error, size_t error_size) { \
+    try {                                                                                 \
+      ::faultbench::abi::WritePromises(PROMISES(c->params, c->source), out);              \
+      return 0;                                                                           \
+    } catch (const std::exception& e) {                                                   \
+      ::faultbench::abi::WriteMessage(e.what(), error, error_size);                       \
+    } catch (...) {                                                                       \
+      ::faultbench::abi::WriteMessage("unknown exception", error, error_size);            \
+    }                                                                                     \
+    return 1;                                                                             \
+  }
 
 #define FAULTBENCH_PLUGIN_API extern "C" __attribute__((visibility("default")))
 
@@ -47,6 +73,8 @@ struct fb_controller {
       auto instance = std::make_unique<fb_controller>();                                  \
       instance->impl = CREATE(params, source);                                            \
       instance->telemetry_names = instance->impl->TelemetryNames();                       \
+      instance->params = params;                                                          \
+      instance->source = source;                                                          \
       return instance.release();                                                          \
     } catch (const std::exception& e) {                                                   \
       ::faultbench::abi::WriteMessage(e.what(), error, error_size);                       \

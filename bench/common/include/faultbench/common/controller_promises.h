@@ -18,6 +18,17 @@ struct ControllerPromises {
   /// Where the numbers come from, e.g. "energy_aware_impedance parameters
   /// (paper Table I)"; quoted as the limit source of these checks.
   std::string source;
+  /// Motion power bound, W (energy-aware impedance: P̄_motion).
+  std::optional<double> max_power_w;
+  /// The virtual spring's isotropic stiffness (N/m, N·m/rad).
+  std::optional<double> stiffness_translational_n_per_m, stiffness_rotational_nm_per_rad;
+  /// False when the controller declared nothing at all (a plugin without
+  /// fb_controller_promises): reported as "no promises declared", never
+  /// silently. A built-in's registry entry always declares (maybe nothing).
+  bool declared = false;
+  /// How they were declared: "registry entry <name>", "<path>:
+  /// fb_controller_promises v1", or why none were.
+  std::string declared_by;
 };
 
 }  // namespace faultbench

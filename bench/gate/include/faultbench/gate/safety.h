@@ -204,9 +204,12 @@ struct VerdictResult {
 ///   t = T s"), if an expected failure passed ("check X was expected to fail
 ///   but passed: update the case's expected_failures"), if an expected
 ///   failure names no check of the run ("expected failure \"X\": unknown
-///   check name; ..."), or if the golden comparison failed (`golden_passed`
+///   check name; ..."), if there is no check at all ("no applicable check:
+///   a run with no check is never a pass"), or if the golden comparison failed (`golden_passed`
 ///   false or `golden_failures` non-empty; one reason per golden failure);
-/// - else pass. A check that fails as expected does not fail the run.
+/// - else pass. A check that fails as expected does not fail the run. A
+///   failed task_* check (task_outcome.h) reads "check X failed: <detail>
+///   (<limit source>)": what happened and what was expected.
 VerdictResult DecideVerdict(bool run_errored, const std::string& error_message,
                             const std::vector<CheckResult>& checks,
                             const std::vector<std::string>& expected_failures,

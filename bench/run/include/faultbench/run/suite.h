@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,12 +67,18 @@ std::vector<RunResult> RunSuite(const std::vector<SuiteItem>& items, const Suite
                                 const FaultRegistry& faults, const RunSettings& settings,
                                 const volatile bool* interrupted);
 
-/// Judges one finished run: safety checks, golden comparison (or bless),
-/// verdict. Returns the run's result with its verdict, reasons, checks,
-/// notes, golden (and bless text when blessing).
+/// Judges one finished run: safety and task-outcome checks, golden
+/// comparison (or bless), verdict. Returns the run's result with its
+/// verdict, reasons, checks, notes, golden (and bless text when blessing).
+/// bless writes no golden when the checks fail (other than expected
+/// failures) or the run is nondeterministic: the verdict is fail and the
+/// last reason says "not blessed: ...". `nondeterminism` (a re-run's
+/// difference, determinism.h) fails the run with the first reason
+/// "nondeterministic: ...".
 RunResult EvaluateRun(const SuiteItem& item, const RunRecord& record,
                       const std::string& trace_sha256, const SuiteOptions& options,
-                      const RunSettings& settings);
+                      const RunSettings& settings,
+                      const std::optional<std::string>& nondeterminism = std::nullopt);
 
 /// Writes `summary` as OUT/summary.json (atomically: temp file + rename).
 void WriteSuiteSummary(const std::filesystem::path& out, const SuiteSummary& summary);

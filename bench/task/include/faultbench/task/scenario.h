@@ -26,6 +26,14 @@ struct FaultSpec {
   std::string pointer;
 };
 
+/// What a case expects of one task outcome: "required", "forbidden" or
+/// "not_checked", and where that comes from (the case's task_expectations
+/// key, or the default and why).
+struct TaskExpectation {
+  std::string expect;
+  std::string source;
+};
+
 /// A validated case.
 struct Scenario {
   /// File it came from (every message names it).
@@ -44,6 +52,11 @@ struct Scenario {
   /// Safety checks expected to fail, per controller name (a known-unsafe
   /// baseline): the gate passes when they fail and fails when they pass.
   std::map<std::string, std::vector<std::string>> expected_failures;
+  /// Task outcomes the run must show, resolved by the case loader (the
+  /// case's "task_expectations" over the defaults of bench/README.md, "Task
+  /// outcome"): "screw_removed", "contact_loss_detected", "ends_at_rest",
+  /// "ends_clear_of_human" -> expectation.
+  std::map<std::string, TaskExpectation> task_expectations;
   /// Per-case overrides of golden tolerances: signal name -> {abs, rel,
   /// shift_s} (structure validated by the loader; names by the golden module).
   nlohmann::json golden_tolerances = nlohmann::json::object();
