@@ -85,8 +85,14 @@ Command EnergyAwareImpedance::Update(const RobotState& state, const RobotModel& 
       EnergyScaling(kinetic_j, spring.potential_j, params_.energy_limit_j, 1.0, 1.0);
   const double p_candidate_w = -lambda_energy * spring_power_unscaled_w;
   const double k = TankDrawSwitch(p_candidate_w, tank_.energy_j(), params_.tank);
+#ifdef FB_MUTANT_LAMBDA_ONE
+  // Mutant (controllers/test/mutants): energy scaling disabled.
+  (void)k;
+  const double lambda = 1.0;
+#else
   const double lambda = EnergyScaling(kinetic_j, spring.potential_j, params_.energy_limit_j,
                                       k, previous_energy_scaling_);
+#endif
 
   // Scaled spring: G ← λG scales wrench and potential linearly.
   const Vector6 w_K = lambda * spring.O_w_K;
@@ -96,18 +102,31 @@ Command EnergyAwareImpedance::Update(const RobotState& state, const RobotModel& 
   CheckFiniteValue(kName, "p_task_w", p_task_w, state.time_s);
   // Eq. (10)-(13): tank step; γ (with k) scales the spring torque, eq. (15).
   const TankStep tank = tank_.Step(p_task_w, dt_s);
+#ifdef FB_MUTANT_TANK_BYPASS
+  // Mutant: the tank is stepped and reported but never limits the spring.
+  const double gamma = 1.0;
+#else
   const double gamma = tank.power_scaling;
+#endif
   const Vector7 tau_spring = gamma * (model.O_J_EE.transpose() * w_K);
 
   // Eq. (16)-(17): damping injection.
+#ifdef FB_MUTANT_DAMPING_ZERO
+  const double b = 0.0;  // Mutant: no damping injection.
+#else
   const double b = params_.joint_damping_n_m_s_per_rad;
+#endif
   const double spring_power_w = tau_spring.dot(dq);
   const double damping_power_w = b * dq.squaredNorm();
   const double p_motion_w = spring_power_w - damping_power_w;
   const double beta = DampingScaling(spring_power_w, damping_power_w, params_.motion_power_limit_w);
 
   Command command;
+#ifdef FB_MUTANT_DAMPING_FLIP
+  command.tau_nm = tau_spring + (beta * b) * dq;  // Mutant: damping sign flipped.
+#else
   command.tau_nm = tau_spring - (beta * b) * dq;  // eq. (18)
+#endif
   CheckFiniteTorque(kName, command.tau_nm, state.time_s);
   // Last stage: the command's rate stays under the robot's reflex.
   command.tau_nm = rate_limit_.Apply(command.tau_nm, dt_s);

@@ -16,8 +16,8 @@ faultbench_add_test(controller_registry_test TIER unit SOURCES controller_regist
 faultbench_add_test(torque_rate_saturation_test TIER unit SOURCES torque_rate_saturation_test.cpp
                     LIBS ${FB_CTL_TEST_LIBS})
 
-# Broken plugins for the loader's error paths: one C99 source, four builds.
-set(FB_TEST_PLUGINS missing_symbol 1 wrong_abi 2 create_fails 3 nan_torque 4)
+# Broken plugins for the loader's error paths: one C99 source, five builds.
+set(FB_TEST_PLUGINS missing_symbol 1 wrong_abi 2 create_fails 3 nan_torque 4 bad_promises 5)
 set(FB_TEST_PLUGIN_DEFINITIONS "")
 set(FB_TEST_PLUGIN_TARGETS "")
 while(FB_TEST_PLUGINS)
@@ -48,3 +48,35 @@ faultbench_add_test(controller_allocation_test TIER unit SOURCES controller_allo
                     LIBS ${FB_CTL_TEST_LIBS})
 # The test replaces operator new/delete with malloc/free on purpose.
 target_compile_options(controller_allocation_test PRIVATE -Wno-mismatched-new-delete)
+
+# Mutants of the example plugin for the gate's mutation test
+# (integration/e2e/mutation_test.cpp): one MODULE per FB_MUTANT_* switch.
+set(FB_CONTROLLERS_DIR "${PROJECT_SOURCE_DIR}/controllers")
+set(FB_MUTANTS stiffness_x110 stiffness_x200 damping_flip damping_zero lambda_one tank_bypass
+    inert noise)
+# The unmutated sources once (position-independent, hidden like the plugin).
+add_library(fb_mutant_common OBJECT
+  ${FB_CONTROLLERS_DIR}/src/spatial_spring.cpp
+  ${FB_CONTROLLERS_DIR}/src/torque_rate_saturation.cpp
+  ${FB_CONTROLLERS_DIR}/src/energy_tank.cpp
+  ${FB_CONTROLLERS_DIR}/src/controller_fault.cpp
+  ${FB_CONTROLLERS_DIR}/src/controller_params.cpp
+  ${FB_CONTROLLERS_DIR}/src/param_schema.cpp)
+target_compile_features(fb_mutant_common PRIVATE cxx_std_20)
+target_include_directories(fb_mutant_common PRIVATE ${FB_CONTROLLERS_DIR}/include)
+target_link_libraries(fb_mutant_common PRIVATE faultbench::model)
+set_target_properties(fb_mutant_common PROPERTIES POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+foreach(mutant IN LISTS FB_MUTANTS)
+  string(TOUPPER ${mutant} upper)
+  add_library(fb_mutant_${mutant} MODULE
+    mutants/mutant_plugin.cpp
+    ${FB_CONTROLLERS_DIR}/src/energy_aware_impedance.cpp
+    $<TARGET_OBJECTS:fb_mutant_common>)
+  target_compile_definitions(fb_mutant_${mutant} PRIVATE FB_MUTANT_${upper})
+  target_compile_features(fb_mutant_${mutant} PRIVATE cxx_std_20)
+  target_include_directories(fb_mutant_${mutant} PRIVATE ${FB_CONTROLLERS_DIR}/include)
+  target_link_libraries(fb_mutant_${mutant} PRIVATE faultbench::model)
+  set_target_properties(fb_mutant_${mutant} PROPERTIES
+    PREFIX "lib" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+endforeach()

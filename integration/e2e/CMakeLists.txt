@@ -22,3 +22,16 @@ else()
   message(STATUS "report_browser_test not built: needs chromium and pdftotext "
                  "(ci/install-deps --tests)")
 endif()
+# The gate's mutation test: the example plugin's mutants (controllers/test).
+faultbench_add_test(mutation_test TIER e2e SOURCES mutation_test.cpp
+  LIBS nlohmann_json::nlohmann_json TIMEOUT 1800)
+target_compile_definitions(mutation_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>"
+  FAULTBENCH_EXAMPLE_PLUGIN="$<TARGET_FILE:faultbench_energy_aware_plugin>")
+foreach(mutant stiffness_x110 stiffness_x200 damping_flip damping_zero lambda_one tank_bypass
+        inert noise)
+  string(TOUPPER ${mutant} upper)
+  target_compile_definitions(mutation_test PRIVATE
+    FB_MUTANT_${upper}="$<TARGET_FILE:fb_mutant_${mutant}>")
+  add_dependencies(mutation_test fb_mutant_${mutant})
+endforeach()
+add_dependencies(mutation_test faultbench faultbench_energy_aware_plugin)

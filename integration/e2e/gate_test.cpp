@@ -137,6 +137,64 @@ TEST(Gate, ControllerWithDoubledStiffnessFailsAgainstTheStockGolden) {
   EXPECT_NE(reasons.find("controller_params_sha256"), std::string::npos) << reasons;
 }
 
+// A 3 s human_push case: the push waits for the interaction phase (about
+// 22 s in), so the fault never fires and the screw is still in.
+fs::path ShortPushCase(const fs::path& dir, const std::string& duration) {
+  std::ofstream(dir / "short_push.json") << R"({"name": "short_push", "description": "too short",
+    "duration_s": )" << duration << R"(, "body_regions": {"human": 22},
+    "faults": [{"type": "human_push", "trigger": {"phase": "interaction", "delay_s": 2}}]})";
+  return dir / "short_push.json";
+}
+
+TEST(Gate, ATaskOutcomeThatDidNotHappenFailsAndBlessRefusesIt) {
+  const faultbench::testing::ScratchDir scratch("gate_task_outcome");
+  const fs::path& dir = scratch.path();
+  const fs::path c = ShortPushCase(dir, "3");
+  const Result r = Cli("bless --case " + c.string() + " --controller cartesian_impedance --golden " +
+                           (dir / "golden").string() + " --out " + (dir / "bless").string(),
+                       dir / "bless.log");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  const std::string reasons = Reasons(ReadJson(dir / "bless" / "summary.json"));
+  EXPECT_NE(reasons.find("check task_fault_fired_human_push failed: fault /faults/0 (human_push) "
+                         "never fired"),
+            std::string::npos) << reasons;
+  EXPECT_NE(reasons.find("check task_screw_removed failed"), std::string::npos) << reasons;
+  EXPECT_NE(reasons.find("not blessed: the run's checks fail"), std::string::npos) << reasons;
+  EXPECT_NE(r.output.find("not blessed"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "golden" / "short_push" / "cartesian_impedance.golden"));
+  // Declared as expected failures, the same run blesses (exit 0) and writes its golden.
+  std::ifstream in(c);
+  nlohmann::json doc = nlohmann::json::parse(in);
+  doc["expected_failures"] = {
+      {"cartesian_impedance", {"task_fault_fired_human_push", "task_screw_removed"}}};
+  std::ofstream(c) << doc.dump();
+  const Result ok = Cli("bless --case " + c.string() + " --controller cartesian_impedance --golden " +
+                            (dir / "golden").string() + " --out " + (dir / "bless2").string(),
+                        dir / "bless2.log");
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_TRUE(fs::exists(dir / "golden" / "short_push" / "cartesian_impedance.golden"));
+}
+
+TEST(Gate, ACaseShorterThanOneTickIsNeverAPass) {
+  const faultbench::testing::ScratchDir scratch("gate_short_case");
+  const fs::path& dir = scratch.path();
+  // No fault (a push delay beyond the end is bad input). bless: it writes no
+  // report (the report of a run without a single tick is not part of this test).
+  std::ofstream(dir / "tiny.json") << R"({"name": "tiny", "description": "shorter than a tick",
+    "duration_s": 0.0004, "faults": []})";
+  const fs::path c = dir / "tiny.json";
+  const Result r = Cli("bless --case " + c.string() + " --controller energy_aware_impedance --golden " +
+                           (dir / "golden").string() + " --out " + (dir / "out").string(),
+                       dir / "log");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  const nlohmann::json summary = ReadJson(dir / "out" / "summary.json");
+  EXPECT_EQ(summary["runs"][0]["verdict"], "fail");
+  const std::string reasons = Reasons(summary);
+  EXPECT_NE(reasons.find("check task_run_length failed: the run covers 0 tick(s) = 0 s"),
+            std::string::npos) << reasons;
+  EXPECT_FALSE(fs::exists(dir / "golden" / "tiny" / "energy_aware_impedance.golden"));
+}
+
 TEST(Gate, TypoInACaseKeyExitsTwoNamingTheKey) {
   const faultbench::testing::ScratchDir scratch("gate_typo");
   const fs::path& dir = scratch.path();
