@@ -541,7 +541,13 @@ VerdictResult DecideVerdict(bool run_errored, const std::string& error_message,
   for (const CheckResult& c : checks) {
     names.insert(c.name);
     const bool expected_to_fail = expected.count(c.name) > 0;
-    if (!c.passed && !expected_to_fail && c.name.rfind("task_", 0) == 0) {
+    if (!c.passed && !expected_to_fail && c.name == "torque_reflex") {
+      // The reflex ends the run: say it is an early stop, and which joint.
+      result.reasons.push_back("check torque_reflex failed (early stop: the run ended at t = " +
+                               (c.first_violation_s ? Seconds(*c.first_violation_s)
+                                                    : std::string("?")) +
+                               "): " + c.detail);
+    } else if (!c.passed && !expected_to_fail && c.name.rfind("task_", 0) == 0) {
       // Task outcomes: the detail says what happened and what was expected.
       result.reasons.push_back("check " + c.name + " failed: " + c.detail + " (" + c.limit_source +
                                ")");

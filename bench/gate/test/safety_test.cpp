@@ -519,6 +519,15 @@ TEST(SafetyReflex, PassesWithoutAViolationAndFailsWithOne) {
   EXPECT_EQ(c.limit_source.rfind("Franka docs, Limits for Panda", 0), 0u);
   EXPECT_NE(c.detail.find("joint 5"), std::string::npos) << c.detail;
   EXPECT_NE(c.detail.find("t = 3.2 s"), std::string::npos) << c.detail;
+  // The verdict says it is an early stop and names the joint, value and limit.
+  const VerdictResult verdict = DecideVerdict(false, "", {c}, {}, true, {});
+  ASSERT_EQ(verdict.reasons.size(), 1u);
+  EXPECT_EQ(verdict.reasons[0].rfind("check torque_reflex failed (early stop: the run ended at "
+                                     "t = 3.2 s): torque-rate limit violated on joint 5: |value| "
+                                     "1200 N·m/s > limit 1000 N·m/s at t = 3.2 s",
+                                     0),
+            0u)
+      << verdict.reasons[0];
   v.kind = LimitViolation::Kind::kTorque;
   run.violation = v;
   EXPECT_EQ(run.Check("torque_reflex").unit, "N·m");
