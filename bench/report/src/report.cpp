@@ -680,7 +680,11 @@ void Builder::RunPage(const RunData& d) {
       const auto& mx = p.fine.max.at(name);
       const bool judged = std::any_of(r.checks.begin(), r.checks.end(),
                                       [&](const CheckView& c) { return CheckChannel(c.name) == ch; });
-      if (!judged && *std::max_element(mx.begin(), mx.end()) <= 0.0) { ++color; continue; }
+      // A run with no ticks has empty envelopes: nothing to draw for it.
+      if (!judged && (mx.empty() || *std::max_element(mx.begin(), mx.end()) <= 0.0)) {
+        ++color;
+        continue;
+      }
       plot.series.push_back(series(name, ch + (judged ? " (judged)" : ""), color++));
       for (const CheckView& c : r.checks) {
         if (c.name == "iso_transient_force_" + ch) plot.hlines.push_back({c.limit, ch + " transient limit", "#d62728"});
