@@ -166,7 +166,9 @@ TEST(Process, SpinningPluginIsTimedOutAndTheOtherRunPasses) {
   // A 2 s case (nominal, shortened) and its golden, so that the other run
   // ends far inside the limit even on a slow or loaded machine.
   std::ofstream(scratch / "short.json")
-      << R"({"name": "short", "description": "nominal for 2 s", "duration_s": 2, "faults": []})";
+      << R"({"name": "short", "description": "nominal for 2 s, too short to remove the screw",
+             "duration_s": 2, "faults": [],
+             "task_expectations": {"screw_removed": "not_checked"}})";
   const std::string golden = (scratch / "golden").string();
   const std::string short_case = (scratch / "short.json").string();
   const auto bless = faultbench::testing::RunFaultbench(
