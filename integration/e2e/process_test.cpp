@@ -447,6 +447,12 @@ TEST(Process, TracesDoNotDependOnTheCallersGlibcTunables) {
   EXPECT_EQ(with["glibc_tunables"], kTunables);
   EXPECT_EQ(without["glibc_tunables"], kTunables);
   EXPECT_EQ(other["glibc_tunables"], std::string("glibc.malloc.check=0:") + kTunables);
+  // Each run records what its own process ran with, in the suite summary
+  // and in the run folder's summary.json.
+  EXPECT_EQ(without["runs"][0]["glibc_tunables"], kTunables);
+  EXPECT_EQ(ReadJson(scratch / "without" / "nominal" / "cartesian_impedance" / "summary.json")
+                ["glibc_tunables"],
+            kTunables);
   ASSERT_TRUE(with["runs"][0]["trace_sha256"].is_string());
   EXPECT_EQ(with["runs"][0]["trace_sha256"], without["runs"][0]["trace_sha256"]);
   EXPECT_EQ(with["runs"][0]["trace_sha256"], other["runs"][0]["trace_sha256"]);

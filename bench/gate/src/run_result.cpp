@@ -316,6 +316,7 @@ json RunResult::ToJson() const {
     out["golden"] = d.golden ? GoldenToJson(*d.golden) : json(nullptr);
     out["expected_failures"] = d.expected_failures;
     if (d.bless) out["bless"] = *d.bless;
+    out["glibc_tunables"] = d.glibc_tunables;
   }
   return out;
 }
@@ -371,6 +372,7 @@ RunResult RunResult::FromJson(const json& value, const std::string& source) {
       }
       d.expected_failures = r.Strings("expected_failures");
       if (r.Has("bless")) d.bless = r.String("bless");
+      d.glibc_tunables = r.String("glibc_tunables");
       out.details = std::move(d);
     }
     r.Finish();

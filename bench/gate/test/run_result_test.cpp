@@ -76,6 +76,7 @@ RunResult Judged() {
   g.comparison.provenance = "golden made with ...";
   g.unapproved = "golden/bit_slip/energy_aware_impedance.unapproved.golden";
   d.expected_failures = {"iso_transient_force_human"};
+  d.glibc_tunables = "glibc.cpu.hwcaps=-AVX2,-FMA";
   return r;
 }
 
@@ -122,10 +123,12 @@ TEST(RunResult, JudgedRunHasTheSummaryKeys) {
   // typed records (sorted, as nlohmann writes them).
   EXPECT_EQ(Keys(Judged().ToJson()),
             (std::vector<std::string>{"case", "checks", "controller", "duration_s", "events",
-                                      "expected_failures", "faults", "golden", "message",
-                                      "metrics", "notes", "reasons", "simulated_s", "status",
-                                      "trace", "trace_sha256", "verdict", "violation", "wall_s"}));
+                                      "expected_failures", "faults", "glibc_tunables", "golden",
+                                      "message", "metrics", "notes", "reasons", "simulated_s",
+                                      "status", "trace", "trace_sha256", "verdict", "violation",
+                                      "wall_s"}));
   const json j = Judged().ToJson();
+  EXPECT_EQ(j.at("glibc_tunables"), "glibc.cpu.hwcaps=-AVX2,-FMA");
   EXPECT_EQ(j.at("status"), "reflex_stop");
   EXPECT_EQ(j.at("verdict"), "fail");
   EXPECT_EQ(j.at("violation"), (json{{"kind", "torque_rate"}, {"time_s", 9.75}, {"joint", 4},

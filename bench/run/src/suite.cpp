@@ -13,6 +13,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -165,6 +166,10 @@ RunResult ResultOfRun(const RunRecord& r, const std::string& trace_sha256,
   d.events = {r.events.engage_start_s, r.events.unscrew_start_s, r.events.contact_loss_s,
               r.events.screw_end_s,    r.events.release_s,       r.events.interaction_start_s};
   d.fault_fired_at_s = r.fault_times_s;
+  // The child inherits the bench's pinned setting (bench/cli re-executes
+  // itself with it); what the process really ran with is recorded.
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  d.glibc_tunables = tunables != nullptr ? tunables : "";
   return out;
 }
 

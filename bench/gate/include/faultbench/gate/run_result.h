@@ -66,6 +66,9 @@ struct RunDetails {
   std::vector<std::string> expected_failures;
   /// What blessing changed (bless only).
   std::optional<std::string> bless;
+  /// GLIBC_TUNABLES the run's process ran with (libm's code path decides
+  /// the last bits of exp/sin/...; bench/README.md "Determinism").
+  std::string glibc_tunables;
 };
 
 /// One run of a suite (a run folder's summary.json; an entry of "runs").
