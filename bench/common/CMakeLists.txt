@@ -1,10 +1,11 @@
-# faultbench::common — errors, number formatting, SHA-256, data paths, the
+# faultbench::common — errors, checked file output, number formatting, SHA-256, data paths, the
 # strict JSON reader, the trace table and the plain records shared by the
 # simulation and the gate.
 faultbench_add_library(common
   SOURCES
     src/data_paths.cpp
     src/error.cpp
+    src/file_io.cpp
     src/format.cpp
     src/golden_tolerance_shape.cpp
     src/limit_violation.cpp

@@ -13,6 +13,7 @@
 
 #include "faultbench/common/error.h"
 #include "faultbench/common/format.h"
+#include "faultbench/common/file_io.h"
 #include "faultbench/common/golden_tolerance_shape.h"
 #include "faultbench/common/strict_json.h"
 #include "faultbench/common/sha256.h"
@@ -890,11 +891,11 @@ void WriteGolden(const std::filesystem::path& path, const Golden& golden) {
   }
   std::error_code ec;
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
-  if (ec) throw InputError(path.parent_path().string() + ": cannot create folder: " + ec.message());
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw InputError(path.string() + ": cannot write golden file");
+  if (ec) throw IoError(path.parent_path().string() + ": cannot create folder: " + ec.message());
+  // Every write, the fsync and the close checked; a golden is never left
+  // half-written where a later run would read it (it fails its checksum,
+  // but the approved one it replaced would be gone).
+  WriteFileAtomically(path, text);
 }
 
 std::optional<Golden> ReadGolden(const std::filesystem::path& path, std::string* error) {

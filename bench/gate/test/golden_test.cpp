@@ -17,6 +17,7 @@
 
 #include "faultbench/common/data_paths.h"
 #include "faultbench/common/error.h"
+#include "faultbench/common/file_io.h"
 #include "faultbench/common/sha256.h"
 #include "faultbench/gate/run_metrics.h"
 
@@ -281,6 +282,28 @@ TEST(GoldenFile, RoundTripPassesAndIsDeterministic) {
   const std::string first = ReadText(path);
   WriteGolden(path, MakeGolden(trace, Metrics(), Meta(), kNoOverrides));
   EXPECT_EQ(ReadText(path), first) << "two writes differ";
+  EXPECT_FALSE(fs::exists(path.string() + ".tmp"));
+
+  // A golden that cannot be written is a system failure (IoError, exit 3)
+  // naming the folder and the system's reason; the approved golden stays.
+  {
+    std::ofstream(dir / "not_a_folder") << "x";
+    try {
+      WriteGolden(dir / "not_a_folder" / "c.golden", made);
+      ADD_FAILURE() << "no IoError";
+    } catch (const IoError& e) {
+      EXPECT_THAT(e.what(), ::testing::HasSubstr((dir / "not_a_folder").string()));
+      EXPECT_THAT(e.what(), ::testing::HasSubstr("Not a directory"));
+    }
+    // The rename onto a folder fails after the temporary file was written:
+    // it is removed, and the folder is untouched.
+    const fs::path blocked = dir / "blocked.golden";
+    fs::create_directories(blocked / "inside");
+    EXPECT_THROW(WriteGolden(blocked, made), IoError);
+    EXPECT_TRUE(fs::is_directory(blocked / "inside"));
+    EXPECT_FALSE(fs::exists(blocked.string() + ".tmp"));
+    EXPECT_EQ(ReadText(path), first);
+  }
 
   std::string error;
   const std::optional<Golden> read = ReadGolden(path, &error);

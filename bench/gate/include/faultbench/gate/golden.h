@@ -212,8 +212,9 @@ std::string GoldenToText(const Golden& golden);
 std::optional<Golden> ParseGolden(const std::string& text, const std::string& source,
                                   std::string* error);
 
-/// Writes GoldenToText to `path`, creating its folder. Throws InputError if
-/// the text is over kGoldenMaxBytes or the file cannot be written. Only the
+/// Writes GoldenToText to `path` atomically, creating its folder. Throws
+/// InputError if the text is over kGoldenMaxBytes, IoError (file and the
+/// system's reason) if the folder or the file cannot be written. Only the
 /// `bless` command and the mismatch path (UnapprovedPath) call this.
 void WriteGolden(const std::filesystem::path& path, const Golden& golden);
 

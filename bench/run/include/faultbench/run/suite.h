@@ -12,20 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "faultbench/common/file_io.h"
 #include "faultbench/gate/golden.h"
 #include "faultbench/gate/run_result.h"
 #include "faultbench/gate/safety.h"
 #include "faultbench/run/runner.h"
 
 namespace faultbench {
-
-/// A failure of the system the suite writes to or runs on (disk full,
-/// permission denied, fork failed): the message names the file or call and
-/// the system's reason (strerror). CLI exit code 3, never 2: the input is fine.
-class IoError : public std::runtime_error {
- public:
-  explicit IoError(const std::string& message) : std::runtime_error(message) {}
-};
 
 /// Default wall-clock limit of one run, s (`--run-timeout`). Measured with
 /// the default suite (RelWithDebInfo, --jobs 2, 2 cores): the longest of the
@@ -100,11 +93,6 @@ std::vector<RunResult> RunSuite(const std::vector<SuiteItem>& items, const Suite
                                 const ControllerFactory& make_controller,
                                 const FaultRegistry& faults, const RunSettings& settings,
                                 const volatile std::sig_atomic_t* stop_signal);
-
-/// Writes `text` to `path` atomically (temp file + fsync + rename), every
-/// write, fsync and close checked. Throws IoError naming the file and the
-/// system's reason.
-void WriteFileAtomically(const std::filesystem::path& path, const std::string& text);
 
 /// The files the suite writes below `out` for the runs `case_controllers`
 /// (case name, controller label) and OUT/summary.json, junit.xml and the
