@@ -43,8 +43,12 @@ target_compile_definitions(sandbox_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:fa
   FB_SOCKET_PLUGIN="$<TARGET_FILE:fb_test_plugin_opens_socket>"
   FB_WRITES_OUTSIDE_PLUGIN="$<TARGET_FILE:fb_test_plugin_writes_outside>"
   FB_ALLOCATES_PLUGIN="$<TARGET_FILE:fb_test_plugin_allocates>")
+add_executable(without_landlock without_landlock.cpp)
+target_link_libraries(without_landlock PRIVATE PkgConfig::SECCOMP faultbench_warnings)
+target_compile_definitions(sandbox_test PRIVATE
+  FB_WITHOUT_LANDLOCK="$<TARGET_FILE:without_landlock>")
 add_dependencies(sandbox_test faultbench fb_test_plugin_opens_socket fb_test_plugin_writes_outside
-  fb_test_plugin_allocates)
+  fb_test_plugin_allocates without_landlock)
 # The gate's mutation test: the example plugin's mutants (controllers/test).
 faultbench_add_test(mutation_test TIER e2e SOURCES mutation_test.cpp
   LIBS nlohmann_json::nlohmann_json TIMEOUT 1800)

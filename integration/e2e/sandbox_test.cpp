@@ -18,6 +18,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <thread>
 
@@ -145,6 +146,58 @@ TEST(Sandbox, HostilePluginsEndTheirOwnRunsAndAStockRunPasses) {
   EXPECT_LT(std::stoull(alloc_reasons.substr(at + 20)), 4096u) << alloc_reasons;
   const nlohmann::json stock = run("cartesian_impedance");
   EXPECT_EQ(stock["verdict"], "pass") << stock;
+}
+
+// On a kernel without Landlock (simulated by without_landlock: its seccomp
+// filter answers the Landlock calls with ENOSYS, as such a kernel does) the
+// bench still runs, says in every run's notes that writes are not confined,
+// and keeps the rest of the sandbox: a socket is still refused. A write
+// outside the run folder is then possible; that is what the note says.
+TEST(Sandbox, WithoutLandlockRunsSayWritesAreNotConfinedAndTheRestHolds) {
+  const fs::path dir = Scratch("no_landlock");
+  const fs::path escape = dir / "escaped.txt";
+  ASSERT_EQ(setenv("FB_TEST_PLUGIN_ESCAPE_FILE", escape.c_str(), 1), 0);
+  const std::string command =
+      std::string(FB_WITHOUT_LANDLOCK) + " " + FAULTBENCH_CLI +
+      " run --case nominal --jobs 2 --controller " + FB_SOCKET_PLUGIN + " --controller " +
+      FB_WRITES_OUTSIDE_PLUGIN + " --controller cartesian_impedance --out " +
+      (dir / "out").string() + " >" + (dir / "log").string() + " 2>&1";
+  const int status = std::system(command.c_str());
+  unsetenv("FB_TEST_PLUGIN_ESCAPE_FILE");
+  std::ifstream log_in(dir / "log");
+  const std::string log((std::istreambuf_iterator<char>(log_in)), std::istreambuf_iterator<char>());
+  ASSERT_TRUE(WIFEXITED(status)) << log;
+  EXPECT_EQ(WEXITSTATUS(status), 3) << log;  // the socket run is an error
+  std::ifstream in(dir / "out" / "summary.json");
+  ASSERT_TRUE(in) << log;
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  ASSERT_EQ(summary.at("runs").size(), 3u);
+  for (const auto& r : summary["runs"]) {
+    if (r["verdict"] == "error" && !r.contains("notes")) {
+      // A run that ended in the child's error still carries its details.
+      ADD_FAILURE() << "no notes in " << r;
+      continue;
+    }
+    EXPECT_NE(r.at("notes").dump().find("landlock: not available (this kernel has no Landlock); "
+                                        "the run may write anywhere its user may"),
+              std::string::npos)
+        << r["controller"] << ": " << r["notes"];
+  }
+  auto run = [&](const std::string& label) -> nlohmann::json {
+    for (const auto& x : summary["runs"]) {
+      if (x["controller"].get<std::string>().find(label) != std::string::npos) return x;
+    }
+    ADD_FAILURE() << "no run " << label;
+    return nlohmann::json::object();
+  };
+  const nlohmann::json socket_run = run("opens_socket");
+  EXPECT_EQ(socket_run["verdict"], "error");
+  EXPECT_NE(socket_run["reasons"].dump().find("socket(AF_INET): Permission denied"),
+            std::string::npos)
+      << socket_run;
+  EXPECT_TRUE(fs::exists(escape)) << "without Landlock the write outside is not refused; if it "
+                                     "is, the note above is wrong";
+  EXPECT_EQ(run("cartesian_impedance")["verdict"], "pass");
 }
 
 }  // namespace
