@@ -1,5 +1,7 @@
 #include "faultbench/model/kdl_model.h"
 
+#include <array>
+
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
@@ -64,6 +66,8 @@ KDL::Chain BuildChain(const RobotDescription& robot, const std::string& tip_fram
 struct KdlModel::Impl {
   Impl(const RobotDescription& robot, const std::string& tip, const Eigen::Vector3d& g)
       : chain(BuildChain(robot, tip)),
+        ns(chain.getNrOfSegments()),
+        ag_gravity(-KDL::Twist(ToKdl(g), KDL::Vector::Zero())),
         fk(chain),
         jac_solver(chain),
         dyn(chain, ToKdl(g)),
@@ -72,13 +76,42 @@ struct KdlModel::Impl {
         jac(kNumJoints),
         mass(kNumJoints),
         coriolis(kNumJoints),
-        gravity(kNumJoints) {}
+        gravity(kNumJoints) {
+    FB_CHECK(ns == kNumJoints + 1, "KDL chain has " << ns << " segments, expected "
+                                                    << kNumJoints + 1);
+    for (unsigned int i = 0; i < ns; ++i) {
+      const bool fixed = chain.getSegment(i).getJoint().getType() == KDL::Joint::Fixed;
+      FB_CHECK(fixed == (i == ns - 1), "KDL segment " << i << ": only the tip may be fixed");
+    }
+  }
 
   void Load(const Vector7& q_in) {
     for (int i = 0; i < kNumJoints; ++i) q(i) = q_in(i);
   }
 
+  // The fused pass: every segment pose and joint twist is evaluated once and
+  // shared by the forward kinematics, the Jacobian and the two Newton-Euler
+  // sweeps run side by side (C·q̇ without gravity, g with q̇ = 0). Each
+  // quantity is formed with the same KDL operations in the same order as
+  // ChainFkSolverPos_recursive, ChainJntToJacSolver and ChainIdSolver_RNE
+  // form it, leaving out only terms that are exactly zero (q̈ = 0, joint
+  // rotor inertia times q̈, no external wrench, q̇ = 0 in the gravity sweep),
+  // so the results are bit-identical to ComputeWithSeparateSolvers
+  // (kdl_fused_pass_test compares the bits, signed zeros included). M(q)
+  // comes from ChainDynParam::JntToMass itself: a transcription of it into
+  // this pass differed from the library's result in the last bits, and M
+  // feeds the controllers' kinetic energy. With `dynamics` false only the
+  // pose and the Jacobian are computed (for the IK).
+  void Fused(const Vector7& q_in, const Vector7& dq_in, bool dynamics, RobotModel* out);
+
   KDL::Chain chain;
+  unsigned int ns;
+  KDL::Twist ag_gravity;
+  // Per segment (joints 1-7, then the fixed tip): scratch of the fused pass.
+  std::array<KDL::Frame, kNumJoints + 1> X;
+  std::array<KDL::Twist, kNumJoints + 1> S, vj, v, a_c, a_g;
+  std::array<KDL::Wrench, kNumJoints + 1> f_c, f_g;
+  // The separate KDL solvers: the reference the fused pass is checked against.
   KDL::ChainFkSolverPos_recursive fk;
   KDL::ChainJntToJacSolver jac_solver;
   KDL::ChainDynParam dyn;
@@ -89,6 +122,78 @@ struct KdlModel::Impl {
   KDL::Frame frame;
 };
 
+void KdlModel::Impl::Fused(const Vector7& q_in, const Vector7& dq_in, bool dynamics,
+                           RobotModel* out) {
+  const int nj = kNumJoints;
+  const KDL::Twist zero_twist = KDL::Twist::Zero();
+  // Root to leaf: segment poses, unit twists, FK and the Jacobian columns
+  // (ChainJntToJacSolver: each new segment moves the reference point of the
+  // columns filled so far to its tip; the others are still zero there), and
+  // the velocity and acceleration sweeps of the two Newton-Euler passes.
+  KDL::Frame T_tmp = KDL::Frame::Identity();
+  int j = 0;
+  for (unsigned int i = 0; i < ns; ++i) {
+    const KDL::Segment& segment = chain.getSegment(i);
+    const bool moving = segment.getJoint().getType() != KDL::Joint::Fixed;
+    const double q_ = moving ? q_in(j) : 0.0;
+    const double qdot_ = moving ? dq_in(j) : 0.0;
+    X[i] = segment.pose(q_);
+    const KDL::Twist unit = segment.twist(q_, 1.0);
+    const KDL::Frame total = T_tmp * X[i];
+    const KDL::Vector base_ab = total.p - T_tmp.p;
+    for (int k = 0; k < j; ++k) {
+      KDL::Twist column(KDL::Vector(out->O_J_EE(0, k), out->O_J_EE(1, k), out->O_J_EE(2, k)),
+                        KDL::Vector(out->O_J_EE(3, k), out->O_J_EE(4, k), out->O_J_EE(5, k)));
+      column = column.RefPoint(base_ab);
+      for (int r = 0; r < 6; ++r) out->O_J_EE(r, k) = column(r);
+    }
+    if (moving) {
+      const KDL::Twist t_tmp = T_tmp.M * unit;
+      for (int r = 0; r < 6; ++r) out->O_J_EE(r, j) = t_tmp(r);
+    }
+    T_tmp = total;
+    if (dynamics) {
+      S[i] = X[i].M.Inverse(unit);
+      const KDL::RigidBodyInertia& inertia = segment.getInertia();
+      // Coriolis sweep (no gravity, q̈ = 0) and gravity sweep (q̇ = 0, q̈ = 0),
+      // term by term as ChainIdSolver_RNE::CartToJnt.
+      vj[i] = X[i].M.Inverse(segment.twist(q_, qdot_));
+      if (i == 0) {
+        v[i] = vj[i];
+        a_c[i] = X[i].Inverse(zero_twist) + v[i] * vj[i];
+        a_g[i] = X[i].Inverse(ag_gravity);
+      } else {
+        v[i] = X[i].Inverse(v[i - 1]) + vj[i];
+        a_c[i] = X[i].Inverse(a_c[i - 1]) + v[i] * vj[i];
+        a_g[i] = X[i].Inverse(a_g[i - 1]);
+      }
+      f_c[i] = inertia * a_c[i] + v[i] * (inertia * v[i]);
+      f_g[i] = inertia * a_g[i];
+    }
+    if (moving) ++j;
+  }
+  out->O_T_EE = FromKdl(T_tmp);
+  if (!dynamics) return;
+  // Leaf to root: the two force sweeps (ChainIdSolver_RNE).
+  int k = nj - 1;
+  for (int i = static_cast<int>(ns) - 1; i >= 0; --i) {
+    const KDL::Joint& joint = chain.getSegment(i).getJoint();
+    if (joint.getType() != KDL::Joint::Fixed) {
+      out->coriolis(k) = KDL::dot(S[i], f_c[i]);
+      out->gravity(k) = KDL::dot(S[i], f_g[i]);
+    }
+    if (i != 0) {
+      f_c[i - 1] = f_c[i - 1] + X[i] * f_c[i];
+      f_g[i - 1] = f_g[i - 1] + X[i] * f_g[i];
+    }
+    if (joint.getType() != KDL::Joint::Fixed) --k;
+  }
+  // M(q): KDL's composite-rigid-body pass (see above).
+  Load(q_in);
+  FB_CHECK(dyn.JntToMass(q, mass) >= 0, "KDL mass matrix failed");
+  out->mass = mass.data;
+}
+
 KdlModel::KdlModel(const RobotDescription& robot, const std::string& tip_frame,
                    const Eigen::Vector3d& gravity_O)
     : impl_(std::make_unique<Impl>(robot, tip_frame, gravity_O)) {}
@@ -96,6 +201,11 @@ KdlModel::KdlModel(const RobotDescription& robot, const std::string& tip_frame,
 KdlModel::~KdlModel() = default;
 
 void KdlModel::Compute(const Vector7& q, const Vector7& dq, RobotModel* out) {
+  impl_->Fused(q, dq, /*dynamics=*/true, out);
+}
+
+void KdlModel::ComputeWithSeparateSolvers(const Vector7& q, const Vector7& dq,
+                                          RobotModel* out) {
   Impl& m = *impl_;
   m.Load(q);
   for (int i = 0; i < kNumJoints; ++i) m.dq(i) = dq(i);
@@ -127,7 +237,7 @@ std::optional<Vector7> KdlModel::InverseKinematics(const Eigen::Isometry3d& O_T_
   Vector7 q = seed;
   RobotModel m;
   for (int it = 0; it < kMaxIterations; ++it) {
-    Compute(q, Vector7::Zero(), &m);
+    impl_->Fused(q, Vector7::Zero(), /*dynamics=*/false, &m);  // pose and Jacobian only
     Vector6 error;
     error.head<3>() = O_T_target.translation() - m.O_T_EE.translation();
     const Eigen::AngleAxisd rot(O_T_target.linear() * m.O_T_EE.linear().transpose());

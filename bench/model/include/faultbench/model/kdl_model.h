@@ -25,8 +25,18 @@ class KdlModel {
   KdlModel(const KdlModel&) = delete;
   KdlModel& operator=(const KdlModel&) = delete;
 
-  /// Fills every field of `out` at (q, dq).
+  /// Fills every field of `out` at (q, dq) in two passes over the chain: one
+  /// fused pass in which each segment pose and joint twist is evaluated once
+  /// and shared by the FK, the Jacobian and two Newton-Euler sweeps run side
+  /// by side (C(q,dq)dq without gravity, g(q) with dq = 0), and KDL's
+  /// composite-rigid-body pass for M(q). Bit-identical to
+  /// ComputeWithSeparateSolvers. Allocates nothing.
   void Compute(const Vector7& q, const Vector7& dq, RobotModel* out);
+
+  /// The same quantities from KDL's separate solvers
+  /// (ChainFkSolverPos_recursive, ChainJntToJacSolver, ChainDynParam: five
+  /// passes over the chain): the reference Compute is tested against.
+  void ComputeWithSeparateSolvers(const Vector7& q, const Vector7& dq, RobotModel* out);
 
   /// TCP pose in the base frame at q.
   Eigen::Isometry3d ForwardKinematics(const Vector7& q);
