@@ -20,6 +20,7 @@ add_subdirectory(cli)
 
 if(FAULTBENCH_BUILD_BENCHMARKS)
   add_executable(control_tick_benchmark benchmark/control_tick_benchmark.cpp)
-  target_link_libraries(control_tick_benchmark PRIVATE faultbench::sim benchmark::benchmark
+  target_link_libraries(control_tick_benchmark PRIVATE faultbench::sim faultbench::controllers
+                        benchmark::benchmark
                         faultbench_warnings)
 endif()

@@ -1,9 +1,16 @@
-// One 1 ms control tick of the bench: physics (all substeps), contact
-// sensing and the model queries (FK, Jacobian, M, c, g) for the controller.
-// Free motion and with the bit pressing on the workbench.
+// One 1 ms control tick of the bench and its parts: the model update
+// (KdlModel::Compute: FK, Jacobian, M, c, g; and KDL's five separate solvers
+// for comparison), one controller step, one world step (physics substeps,
+// contacts, sensing and the model update; free motion and with the bit
+// pressing on the workbench) and one full tick (controller, torque-limit
+// check, world step). Built with the project (FAULTBENCH_BUILD_BENCHMARKS,
+// on in the ci preset); not run or asserted by CTest. Callgrind instruction
+// counts are the load-independent figure (bench/README.md, "Cost of a tick").
 #include <benchmark/benchmark.h>
 
+#include "faultbench/controllers/controller_registry.h"
 #include "faultbench/sim/demo.h"
+#include "faultbench/sim/run_loop.h"
 #include "faultbench/sim/work_cell.h"
 #include "faultbench/sim/world.h"
 
@@ -66,6 +73,70 @@ void BM_ModelQueries(benchmark::State& bench) {
   }
 }
 BENCHMARK(BM_ModelQueries)->Unit(benchmark::kMicrosecond);
+
+void BM_ModelQueriesSeparateKdlSolvers(benchmark::State& bench) {
+  const RobotDescription robot = LoadRobotDescription(DefaultUrdfPath(), "panda_link0");
+  KdlModel model(robot, "tcp");
+  RobotModel out;
+  const Vector7 q = ReadyPose();
+  const Vector7 dq = Vector7::Constant(0.1);
+  for (auto _ : bench) {
+    model.ComputeWithSeparateSolvers(q, dq, &out);
+    benchmark::DoNotOptimize(out);
+  }
+}
+BENCHMARK(BM_ModelQueriesSeparateKdlSolvers)->Unit(benchmark::kMicrosecond);
+
+// The demo world with the bit pressed on the bench (as BM_ControlTickPressing)
+// and a built-in controller holding the pressed pose as its reference.
+struct PressedCell {
+  explicit PressedCell(const std::string& controller_name)
+      : world(DemoWorldConfig(DemoOptions{})),
+        controller(MakeController(controller_name, nlohmann::json(), "benchmark")) {
+    Vector6 wrench = Vector6::Zero();
+    wrench(2) = -10.0;
+    for (int k = 0; k < 1000; ++k) {
+      world.Step(Vector7(world.model().O_J_EE.transpose() * wrench - 2.0 * world.state().dq));
+    }
+    reference.O_T_d = world.state().O_T_EE;
+    reference.O_T_d.translation().z() -= 0.005;
+    controller->Reset(world.state(), world.model());
+  }
+  World world;
+  std::unique_ptr<Controller> controller;
+  Reference reference;
+};
+
+const char* const kControllers[] = {"cartesian_impedance", "energy_aware_impedance",
+                                    "hybrid_force_impedance"};
+
+void BM_ControllerStep(benchmark::State& bench) {
+  PressedCell cell(kControllers[bench.range(0)]);
+  for (auto _ : bench) {
+    Command command = cell.controller->Update(cell.world.state(), cell.world.model(),
+                                              cell.reference, 1e-3);
+    benchmark::DoNotOptimize(command);
+  }
+  bench.SetLabel(kControllers[bench.range(0)]);
+}
+BENCHMARK(BM_ControllerStep)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
+
+void BM_FullTick(benchmark::State& bench) {
+  PressedCell cell(kControllers[bench.range(0)]);
+  TorqueLimitMonitor monitor(Vector7(cell.world.robot().EffortLimits()), 1e-3);
+  for (auto _ : bench) {
+    const Command command = cell.controller->Update(cell.world.state(), cell.world.model(),
+                                                    cell.reference, 1e-3);
+    auto violation = monitor.Check(cell.world.state().time_s, command.tau_nm,
+                                   cell.world.model().gravity);
+    benchmark::DoNotOptimize(violation);
+    cell.world.Step(command.tau_nm);
+    benchmark::DoNotOptimize(cell.world.state());
+  }
+  bench.SetLabel(kControllers[bench.range(0)]);
+  bench.counters["contact_points"] = static_cast<double>(cell.world.physics().contacts().size());
+}
+BENCHMARK(BM_FullTick)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace faultbench
