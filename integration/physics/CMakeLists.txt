@@ -16,6 +16,6 @@ faultbench_add_test(cell_channels_test TIER physics SOURCES cell_channels_test.c
 faultbench_add_test(falling_tool_on_hand_test TIER physics SOURCES falling_tool_on_hand_test.cpp
   LIBS faultbench::run faultbench::controllers faultbench::faults TIMEOUT 300)
 faultbench_add_test(tick_allocation_test TIER physics SOURCES tick_allocation_test.cpp
-  LIBS faultbench::sim faultbench::controllers)
+  LIBS faultbench::sim faultbench::controllers PkgConfig::BULLET)
 # The test replaces operator new/delete with malloc/free on purpose.
 target_compile_options(tick_allocation_test PRIVATE -Wno-mismatched-new-delete)

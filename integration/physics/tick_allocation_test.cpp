@@ -1,9 +1,13 @@
 // Heap allocations of one control tick after the first: the model update
 // (KdlModel::Compute), the world step (physics substeps, contacts, sensing)
 // and a built-in controller's Update. This binary replaces the global
-// operator new to count allocations.
+// operator new, and Bullet's allocator (btAlignedAllocSetCustom), to count
+// allocations.
+#include <LinearMath/btAlignedAllocator.h>
+
 #include <atomic>
 #include <cstdlib>
+#include <functional>
 #include <new>
 
 #include <gtest/gtest.h>
@@ -15,6 +19,13 @@
 
 namespace {
 std::atomic<long> g_allocations{0};
+std::atomic<long> g_bullet_allocations{0};
+
+void* CountingBulletAlloc(size_t size) {
+  g_bullet_allocations.fetch_add(1, std::memory_order_relaxed);
+  return std::malloc(size);
+}
+void BulletFree(void* p) { std::free(p); }
 }  // namespace
 
 void* operator new(std::size_t size) {
@@ -32,6 +43,12 @@ long AllocationsDuring(const std::function<void()>& f) {
   const long before = g_allocations.load();
   f();
   return g_allocations.load() - before;
+}
+
+long BulletAllocationsDuring(const std::function<void()>& f) {
+  const long before = g_bullet_allocations.load();
+  f();
+  return g_bullet_allocations.load() - before;
 }
 
 TEST(TickAllocation, ModelUpdateAllocatesNothing) {
@@ -52,6 +69,8 @@ TEST(TickAllocation, ModelUpdateAllocatesNothing) {
 }
 
 TEST(TickAllocation, WorldStepAllocatesNothingInFreeMotionAndInContact) {
+  // Before any Bullet object exists.
+  btAlignedAllocSetCustom(CountingBulletAlloc, BulletFree);
   // The demo world: the bit 5 mm above the workbench, pressed onto it with
   // 10 N through Jᵀ, so the steps below have contacts (checked).
   World world(DemoWorldConfig(DemoOptions{}));
@@ -70,11 +89,19 @@ TEST(TickAllocation, WorldStepAllocatesNothingInFreeMotionAndInContact) {
             0);
   for (int k = 0; k < 1000; ++k) world.Step(press(10.0));
   ASSERT_FALSE(world.physics().contacts().empty());
+  long bullet = 0;
   EXPECT_EQ(AllocationsDuring([&] {
-              for (int k = 0; k < 1000; ++k) world.Step(press(10.0));
+              bullet = BulletAllocationsDuring([&] {
+                for (int k = 0; k < 1000; ++k) world.Step(press(10.0));
+              });
             }),
             0);
   EXPECT_FALSE(world.physics().contacts().empty());
+  // Inside Bullet: one temporary index array per physics step, from the
+  // sorted pair traversal that m_deterministicOverlappingPairs selects
+  // (btHashedOverlappingPairCache::processAllOverlappingPairs); the bench
+  // keeps that option for determinism. Nothing else.
+  EXPECT_EQ(bullet, 1000 * world.config().physics_substeps);
 }
 
 TEST(TickAllocation, BuiltinControllersAllocateOnlyTheirTelemetry) {
