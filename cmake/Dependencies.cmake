@@ -15,6 +15,9 @@ endif()
 # libseccomp: the system-call filter of each run's child (bench/run sandbox).
 pkg_check_modules(SECCOMP REQUIRED IMPORTED_TARGET libseccomp)
 
+# OpenSSL's libcrypto: SHA-256 (faultbench::common sha256.h).
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(urdfdom REQUIRED)
 find_package(orocos_kdl REQUIRED)

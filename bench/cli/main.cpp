@@ -21,6 +21,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
@@ -153,7 +154,8 @@ int RunDemoCommand(const fb::DemoOptions& options, const std::filesystem::path& 
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) throw fb::InputError(out.string() + ": cannot create output folder: " + ec.message());
-  const std::string sha = outcome.trace.WriteCsv(out / "trace.csv");
+  outcome.trace.WriteCsv(out / "trace.csv");
+  const std::string fingerprint = outcome.trace.Fingerprint();
   const fb::Trace& t = outcome.trace;
   double peak = 0.0;
   if (t.num_rows() > 0) {
@@ -163,7 +165,8 @@ int RunDemoCommand(const fb::DemoOptions& options, const std::filesystem::path& 
               t.num_rows(), outcome.simulated_s, wall_s, outcome.simulated_s / wall_s);
   std::printf("demo: peak bench force %.3f N, final f_ext_z %.3f N\n", peak,
               t.num_rows() ? t.at(t.num_rows() - 1, t.ColumnIndex("f_ext_z")) : 0.0);
-  std::printf("demo: trace %s (sha256 %s)\n", (out / "trace.csv").c_str(), sha.c_str());
+  std::printf("demo: trace %s (fingerprint %s)\n", (out / "trace.csv").c_str(),
+              fingerprint.c_str());
   switch (outcome.status) {
     case fb::RunOutcome::Status::kCompleted:
       return kExitPass;
@@ -421,12 +424,18 @@ int WriteReportCommand(const std::filesystem::path& out, const std::filesystem::
 int VerifyCommand(const std::filesystem::path& out) {
   const fb::VerifyResult v = fb::VerifyOutput(out);
   for (const std::string& p : v.problems) std::printf("verify: MISMATCH %s\n", p.c_str());
+  if (!v.traces_not_written.empty()) {
+    std::printf("verify: %zu run(s) wrote no trace.csv, by design (not a problem):\n",
+                v.traces_not_written.size());
+    for (const std::string& t : v.traces_not_written) std::printf("verify:   %s\n", t.c_str());
+  }
   std::printf("verify: %zu files checked, %zu problem(s)\n", v.files_checked, v.problems.size());
   return v.problems.empty() ? kExitPass : kExitFail;
 }
 
 int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int jobs,
-                    const std::filesystem::path& golden, bool bless, double run_timeout_s) {
+                    const std::filesystem::path& golden, bool bless, double run_timeout_s,
+                    fb::TraceMode trace) {
   // Signals first: a SIGTERM while the cases are read also ends with a summary.
   InstallStopHandlers();
   const fb::RunSettings settings;
@@ -435,7 +444,8 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
   for (const fb::RunResult& e : input_errors) {
     std::cerr << "faultbench: error: " << e.message << "\n";
   }
-  const fb::SuiteOptions options = Options(jobs, out, golden, bless, settings, run_timeout_s);
+  fb::SuiteOptions options = Options(jobs, out, golden, bless, settings, run_timeout_s);
+  options.trace = trace;
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) throw fb::IoError(out.string() + ": cannot create output folder: " + ec.message());
@@ -562,6 +572,7 @@ int main(int argc, char** argv) {
   std::filesystem::path golden_dir = fb::DataRoot() / "golden";
   int jobs = 1;
   double run_timeout_s = fb::kDefaultRunTimeout_s;
+  std::string trace_mode = "failed";
   auto add_selectors = [&](CLI::App* cmd) {
     cmd->add_option("--case", sel.cases, "case name or case file (repeatable; default: all shipped)");
     cmd->add_option("--controller", sel.controllers,
@@ -577,6 +588,9 @@ int main(int argc, char** argv) {
                     "wall-clock limit of one run, s; a run still going is killed and recorded "
                     "as error (default 300)")
         ->check(CLI::Range(0.001, 86400.0));
+    cmd->add_option("--trace", trace_mode,
+                    "which runs write the full-rate trace.csv: failed (runs whose verdict is fail "
+                    "or error; default), all, none; checks, goldens and plot.csv never need it");
   };
   CLI::App* run_cmd = app.add_subcommand(
       "run", "Run cases x controllers (default: the whole default suite), check them against "
@@ -615,8 +629,15 @@ int main(int argc, char** argv) {
   }
   try {
     if (*demo_cmd) return RunDemoCommand(demo, demo_out);
-    if (*run_cmd) return RunSuiteCommand(sel, run_out, jobs, golden_dir, false, run_timeout_s);
-    if (*bless_cmd) return RunSuiteCommand(sel, run_out, jobs, golden_dir, true, run_timeout_s);
+    if (*run_cmd || *bless_cmd) {
+      const std::optional<fb::TraceMode> trace = fb::ParseTraceMode(trace_mode);
+      if (!trace) {
+        throw fb::InputError("--trace '" + trace_mode +
+                             "': must be failed (the default: only runs that fail or error write "
+                             "trace.csv), all or none");
+      }
+      return RunSuiteCommand(sel, run_out, jobs, golden_dir, static_cast<bool>(*bless_cmd), run_timeout_s, *trace);
+    }
     if (*list_cmd) return ListCommand();
     if (*report_cmd) return WriteReportCommand(report_out, report_baseline, report_pdf, true);
     if (*verify_cmd) return VerifyCommand(verify_out);

@@ -1,4 +1,4 @@
-# faultbench::common — errors, number formatting, SHA-256, data paths, the
+# faultbench::common — errors, number formatting, SHA-256 (OpenSSL libcrypto), data paths, the
 # strict JSON reader, the trace table and the plain records shared by the
 # simulation and the gate.
 faultbench_add_library(common
@@ -11,7 +11,8 @@ faultbench_add_library(common
     src/sha256.cpp
     src/strict_json.cpp
     src/trace.cpp
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE OpenSSL::Crypto)
 
 if(FAULTBENCH_BUILD_TESTS)
   add_subdirectory(test)

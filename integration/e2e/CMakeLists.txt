@@ -8,6 +8,12 @@ target_compile_definitions(gate_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:fault
   FAULTBENCH_NAN_PLUGIN="$<TARGET_FILE:fb_test_plugin_nan_torque>"
   FAULTBENCH_WRONG_ABI_PLUGIN="$<TARGET_FILE:fb_test_plugin_wrong_abi>")
 add_dependencies(gate_test faultbench fb_test_plugin_nan_torque fb_test_plugin_wrong_abi)
+# --trace failed|all|none, the fingerprint against python3's hashlib, the
+# report and verify on a folder without traces.
+faultbench_add_test(trace_modes_test TIER e2e SOURCES trace_modes_test.cpp
+  LIBS nlohmann_json::nlohmann_json TIMEOUT 900)
+target_compile_definitions(trace_modes_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>")
+add_dependencies(trace_modes_test faultbench)
 # The suite's processes and outputs: time limit, signals, lock, full disk,
 # read-only goldens, duplicate labels, captured output, GLIBC_TUNABLES.
 faultbench_add_test(process_test TIER e2e SOURCES process_test.cpp LIBS nlohmann_json::nlohmann_json

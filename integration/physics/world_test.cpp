@@ -116,7 +116,7 @@ TEST(World, TwoFreshRunsWithContactGiveIdenticalTraceHashes) {
   double peak = 0.0;
   for (double v : a.trace.Column("f_bench_peak")) peak = std::max(peak, v);
   ASSERT_GT(peak, 1.0);
-  EXPECT_EQ(a.trace.Sha256(), b.trace.Sha256());
+  EXPECT_EQ(a.trace.Fingerprint(), b.trace.Fingerprint());
 }
 
 TEST(World, WrenchEstimateIsAFirstOrderLowPassOfTheTrueWrench) {

@@ -1,7 +1,12 @@
 #include "faultbench/common/trace.h"
 
+#include <algorithm>
+#include <array>
+#include <bit>
 #include <charconv>
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <set>
 
 #include "faultbench/common/error.h"
@@ -45,34 +50,74 @@ std::vector<double> Trace::Column(std::string_view name) const {
   return out;
 }
 
-std::string Trace::ToCsv() const {
+namespace {
+
+std::string HeaderLine(const std::vector<std::string>& columns) {
   std::string out;
-  out.reserve(values_.size() * 12 + 64 * columns_.size());
-  for (size_t i = 0; i < columns_.size(); ++i) {
+  for (size_t i = 0; i < columns.size(); ++i) {
     if (i > 0) out.push_back(',');
-    out += columns_[i];
+    out += columns[i];
   }
   out.push_back('\n');
-  char buffer[32];
-  const size_t cols = num_columns();
-  for (size_t i = 0; i < values_.size(); ++i) {
-    const auto result = std::to_chars(buffer, buffer + sizeof(buffer), values_[i]);
-    FB_CHECK(result.ec == std::errc(), "to_chars failed");
-    out.append(buffer, result.ptr);
-    out.push_back((i + 1) % cols == 0 ? '\n' : ',');
-  }
   return out;
 }
 
-std::string Trace::Sha256() const { return Sha256Hex(ToCsv()); }
+// Appends the CSV text of rows [begin, end) to `out`.
+void AppendRows(const std::vector<double>& values, size_t cols, size_t begin, size_t end,
+                std::string* out) {
+  char buffer[32];
+  for (size_t i = begin * cols; i < end * cols; ++i) {
+    const auto result = std::to_chars(buffer, buffer + sizeof(buffer), values[i]);
+    FB_CHECK(result.ec == std::errc(), "to_chars failed");
+    out->append(buffer, result.ptr);
+    out->push_back((i + 1) % cols == 0 ? '\n' : ',');
+  }
+}
 
-std::string Trace::WriteCsv(const std::filesystem::path& path) const {
-  const std::string csv = ToCsv();
-  std::ofstream out(path, std::ios::binary);
-  out << csv;
+}  // namespace
+
+std::string Trace::ToCsv() const {
+  std::string out = HeaderLine(columns_);
+  if (num_columns() == 0) return out;
+  out.reserve(values_.size() * 12 + out.size());
+  AppendRows(values_, num_columns(), 0, num_rows(), &out);
+  return out;
+}
+
+void Trace::WriteCsv(const std::filesystem::path& path) const {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  std::string chunk = HeaderLine(columns_);
+  constexpr size_t kRowsPerChunk = 1000;
+  for (size_t row = 0; out && num_columns() > 0 && row < num_rows(); row += kRowsPerChunk) {
+    AppendRows(values_, num_columns(), row, std::min(num_rows(), row + kRowsPerChunk), &chunk);
+    out.write(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    chunk.clear();
+  }
+  if (!chunk.empty()) out.write(chunk.data(), static_cast<std::streamsize>(chunk.size()));
   out.close();
-  if (!out) throw InputError(path.string() + ": cannot write trace file");
-  return Sha256Hex(csv);
+  if (!out) throw InputError(path.string() + ": cannot write the trace file");
+}
+
+std::string Trace::Fingerprint() const {
+  static_assert(std::numeric_limits<double>::is_iec559, "the fingerprint layout is IEEE 754 binary64");
+  Sha256 hash;
+  hash.Update(std::string_view("faultbench samples v1\n"));
+  hash.Update(HeaderLine(columns_));
+  if constexpr (std::endian::native == std::endian::little) {
+    hash.Update(values_.data(), values_.size() * sizeof(double));
+  } else {
+    std::array<unsigned char, 8 * 512> buffer;
+    for (size_t i = 0; i < values_.size();) {
+      const size_t n = std::min<size_t>(512, values_.size() - i);
+      for (size_t k = 0; k < n; ++k) {
+        const uint64_t bits = std::bit_cast<uint64_t>(values_[i + k]);
+        for (int b = 0; b < 8; ++b) buffer[8 * k + b] = static_cast<unsigned char>(bits >> (8 * b));
+      }
+      hash.Update(buffer.data(), 8 * n);
+      i += n;
+    }
+  }
+  return hash.HexDigest();
 }
 
 }  // namespace faultbench

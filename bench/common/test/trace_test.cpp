@@ -1,14 +1,17 @@
-// Trace storage, CSV text and SHA-256.
+// Trace storage, CSV text, fingerprint and the SHA-256 wrapper (libcrypto).
 #include "faultbench/common/trace.h"
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include <gtest/gtest.h>
 
 #include "faultbench/common/error.h"
 #include "faultbench/common/sha256.h"
+#include "scratch_dir.h"
 
 namespace faultbench {
 namespace {
@@ -31,6 +34,19 @@ TEST(Sha256, PaddingBoundaries) {
             "04c26261370ee7541549d16dee320c723e3fd14671e66a099afe0a377c16888e");
   EXPECT_EQ(Sha256Hex(std::string(64, 'x')),
             "7ce100971f64e7001e8fe5a51973ecdfe1ced42befe7ee8d5fd6219506b5393c");
+}
+
+TEST(Sha256, IncrementalEqualsOneShot) {
+  // FIPS 180-2 example 2 fed in uneven pieces, and an empty update.
+  Sha256 h;
+  const std::string text = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
+  h.Update(text.substr(0, 3));
+  h.Update("", 0);
+  h.Update(text.substr(3, 50));
+  h.Update(text.substr(53));
+  EXPECT_EQ(h.HexDigest(), "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_THROW(h.HexDigest(), InternalError);
+  EXPECT_THROW(h.Update("x"), InternalError);
 }
 
 TEST(Trace, CsvRoundTripsEveryDoubleExactly) {
@@ -56,12 +72,69 @@ TEST(Trace, CsvRoundTripsEveryDoubleExactly) {
   }
 }
 
-TEST(Trace, HashChangesWithOneUlp) {
+TEST(Trace, FingerprintChangesWithOneUlp) {
   Trace a({"x"}), b({"x"});
   a.AppendRow()[0] = 1.0;
   b.AppendRow()[0] = std::nextafter(1.0, 2.0);
-  EXPECT_NE(a.Sha256(), b.Sha256());
-  EXPECT_EQ(a.Sha256(), Sha256Hex("x\n1\n"));
+  EXPECT_NE(a.Fingerprint(), b.Fingerprint());
+  // The documented layout written out by hand: tag, header, 1.0 as
+  // little-endian binary64 (0x3ff0000000000000).
+  EXPECT_EQ(a.Fingerprint(),
+            Sha256Hex(std::string("faultbench samples v1\nx\n") +
+                      std::string("\x00\x00\x00\x00\x00\x00\xf0\x3f", 8)));
+  EXPECT_EQ(b.Fingerprint(),
+            Sha256Hex(std::string("faultbench samples v1\nx\n") +
+                      std::string("\x01\x00\x00\x00\x00\x00\xf0\x3f", 8)));
+}
+
+TEST(Trace, FingerprintIsOverSamplesInRowOrder) {
+  // Two rows of two columns: row 0 (0.5, -0.0), row 1 (-2, 0); -0.0 and 0
+  // differ in their sign bit, and so do the fingerprints.
+  Trace t({"a", "b"});
+  auto r0 = t.AppendRow();
+  r0[0] = 0.5;
+  r0[1] = -0.0;
+  auto r1 = t.AppendRow();
+  r1[0] = -2.0;
+  std::string bytes = "faultbench samples v1\na,b\n";
+  bytes += std::string("\x00\x00\x00\x00\x00\x00\xe0\x3f", 8);  // 0.5
+  bytes += std::string("\x00\x00\x00\x00\x00\x00\x00\x80", 8);  // -0.0
+  bytes += std::string("\x00\x00\x00\x00\x00\x00\x00\xc0", 8);  // -2
+  bytes += std::string(8, '\0');                                     // 0
+  EXPECT_EQ(t.Fingerprint(), Sha256Hex(bytes));
+  Trace renamed({"a", "c"});
+  auto s0 = renamed.AppendRow();
+  s0[0] = 0.5;
+  s0[1] = -0.0;
+  renamed.AppendRow()[0] = -2.0;
+  EXPECT_NE(renamed.Fingerprint(), t.Fingerprint()) << "the column names are part of it";
+}
+
+TEST(Trace, WriteCsvWritesToCsvInPieces) {
+  // More rows than one write piece (1000 rows), so the pieces join.
+  Trace t({"i", "v"});
+  for (int i = 0; i < 2500; ++i) {
+    auto row = t.AppendRow();
+    row[0] = i;
+    row[1] = 1.0 / (i + 1);
+  }
+  const testing::ScratchDir dir("trace_csv");
+  t.WriteCsv(dir / "trace.csv");
+  std::ifstream in(dir / "trace.csv", std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_EQ(text.str(), t.ToCsv());
+}
+
+TEST(Trace, WriteCsvNamesTheFileItCannotWrite) {
+  Trace t({"x"});
+  t.AppendRow()[0] = 1.0;
+  try {
+    t.WriteCsv("/nonexistent-folder/trace.csv");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent-folder/trace.csv: cannot write the trace file");
+  }
 }
 
 TEST(Trace, RejectsDuplicateColumns) {

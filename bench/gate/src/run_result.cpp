@@ -219,6 +219,22 @@ RunStatus ParseStatus(ObjectReader& r) {
 
 }  // namespace
 
+std::string TraceModeName(TraceMode mode) {
+  switch (mode) {
+    case TraceMode::kFailed: return "failed";
+    case TraceMode::kAll: return "all";
+    case TraceMode::kNone: return "none";
+  }
+  return "failed";
+}
+
+std::optional<TraceMode> ParseTraceMode(const std::string& name) {
+  for (TraceMode m : {TraceMode::kFailed, TraceMode::kAll, TraceMode::kNone}) {
+    if (TraceModeName(m) == name) return m;
+  }
+  return std::nullopt;
+}
+
 std::string RunStatusName(RunStatus status) {
   switch (status) {
     case RunStatus::kCompleted: return "completed";
@@ -308,7 +324,10 @@ json RunResult::ToJson() const {
     out["violation"] = ViolationToJson(d.violation);
     out["duration_s"] = d.duration_s;
     out["simulated_s"] = d.simulated_s;
-    out["trace"] = d.trace_file;
+    out["trace"] = d.trace_file.empty() ? json(nullptr) : json(d.trace_file);
+    out["trace_mode"] = TraceModeName(d.trace_mode);
+    out["trace_not_written"] =
+        d.trace_not_written.empty() ? json(nullptr) : json(d.trace_not_written);
     out["events"] = EventsToJson(d.events);
     out["faults"] = faults;
     out["checks"] = checks;
@@ -352,7 +371,23 @@ RunResult RunResult::FromJson(const json& value, const std::string& source) {
       }
       d.duration_s = r.Number("duration_s");
       d.simulated_s = r.Number("simulated_s");
-      d.trace_file = r.String("trace");
+      const std::optional<std::string> file = r.StringOrNull("trace");
+      const std::string mode = r.String("trace_mode");
+      const std::optional<TraceMode> m = ParseTraceMode(mode);
+      if (!m) r.Fail(r.Pointer("trace_mode"), json(mode), "must be \"failed\", \"all\" or \"none\"");
+      d.trace_mode = *m;
+      const std::optional<std::string> why = r.StringOrNull("trace_not_written");
+      if (file.has_value() == why.has_value()) {
+        r.Fail(r.Pointer("trace_not_written"), why ? json(*why) : json(nullptr),
+               file ? "must be null when a trace was written (/trace is a file name)"
+                    : "must say why no trace was written when /trace is null");
+      }
+      if (file && file->empty()) r.Fail(r.Pointer("trace"), json(*file), "must be a file name or null");
+      if (why && why->empty()) {
+        r.Fail(r.Pointer("trace_not_written"), json(*why), "must be a reason or null");
+      }
+      d.trace_file = file.value_or("");
+      d.trace_not_written = why.value_or("");
       d.events = EventsFromJson(r.At("events"), source, r.Pointer("events"));
       const json& faults = r.Array("faults");
       for (size_t i = 0; i < faults.size(); ++i) {

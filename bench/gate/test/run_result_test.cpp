@@ -124,7 +124,8 @@ TEST(RunResult, JudgedRunHasTheSummaryKeys) {
             (std::vector<std::string>{"case", "checks", "controller", "duration_s", "events",
                                       "expected_failures", "faults", "golden", "message",
                                       "metrics", "notes", "reasons", "simulated_s", "status",
-                                      "trace", "trace_sha256", "verdict", "violation", "wall_s"}));
+                                      "trace", "trace_mode", "trace_not_written", "trace_sha256",
+                                      "verdict", "violation", "wall_s"}));
   const json j = Judged().ToJson();
   EXPECT_EQ(j.at("status"), "reflex_stop");
   EXPECT_EQ(j.at("verdict"), "fail");
@@ -135,6 +136,9 @@ TEST(RunResult, JudgedRunHasTheSummaryKeys) {
   EXPECT_EQ(j.at("golden").at("unapproved"),
             "golden/bit_slip/energy_aware_impedance.unapproved.golden");
   EXPECT_EQ(j.at("events").at("unscrew_start_s"), nullptr);
+  EXPECT_EQ(j.at("trace"), "trace.csv");
+  EXPECT_EQ(j.at("trace_mode"), "failed");
+  EXPECT_TRUE(j.at("trace_not_written").is_null());
   EXPECT_EQ(Keys(Blessed().ToJson().at("golden")), (std::vector<std::string>{"blessed", "file"}));
   EXPECT_EQ(Blessed().ToJson().at("bless"), "new golden");
 }
@@ -217,6 +221,39 @@ TEST(RunResult, FromJsonNamesFilePointerValueAndWhatIsAllowed) {
   j["reasons"][1] = 2;
   EXPECT_EQ(FromJsonError(j), "out/summary.json: /reasons/1: must be a string, got a number 2");
   EXPECT_EQ(FromJsonError(json::array()), "out/summary.json: /: must be an object, got an array []");
+  // The trace: a mode, and either a file or why there is none.
+  j = Judged().ToJson();
+  j["trace_mode"] = "some";
+  EXPECT_EQ(FromJsonError(j),
+            "out/summary.json: /trace_mode: must be \"failed\", \"all\" or \"none\", got a "
+            "string \"some\"");
+  j = Judged().ToJson();
+  j["trace_not_written"] = "--trace none";
+  EXPECT_EQ(FromJsonError(j),
+            "out/summary.json: /trace_not_written: must be null when a trace was written (/trace "
+            "is a file name), got a string \"--trace none\"");
+  j = Judged().ToJson();
+  j["trace"] = nullptr;
+  EXPECT_EQ(FromJsonError(j),
+            "out/summary.json: /trace_not_written: must say why no trace was written when /trace "
+            "is null, got null null");
+  j["trace_not_written"] = "";
+  EXPECT_EQ(FromJsonError(j),
+            "out/summary.json: /trace_not_written: must be a reason or null, got a string \"\"");
+  j = Judged().ToJson();
+  j["trace"] = "";
+  EXPECT_EQ(FromJsonError(j),
+            "out/summary.json: /trace: must be a file name or null, got a string \"\"");
+  j = Judged().ToJson();
+  j.erase("trace_mode");
+  EXPECT_EQ(FromJsonError(j), "out/summary.json: /trace_mode: missing (required)");
+  j = Judged().ToJson();
+  j["trace"] = nullptr;
+  j["trace_not_written"] = "--trace none: no run writes trace.csv";
+  const RunResult lean = RunResult::FromJson(j, "s");
+  EXPECT_TRUE(lean.details->trace_file.empty());
+  EXPECT_EQ(lean.details->trace_not_written, "--trace none: no run writes trace.csv");
+  EXPECT_EQ(lean.ToJson(), j);
   json suite = Suite().ToJson();
   suite["runs"][2].erase("case");
   try {
@@ -337,6 +374,19 @@ TEST(SummarySchema, RejectsMissingKeysWrongVerdictsAndStrayKeys) {
   j = Judged().ToJson();
   j["verdict"] = "ok";
   runs.push_back({"run with a wrong verdict", j, "/verdict: 'ok' is not one of"});
+  j = Judged().ToJson();
+  j["trace_mode"] = "some";
+  runs.push_back({"wrong trace mode", j, "/trace_mode: 'some' is not one of"});
+  j = Judged().ToJson();
+  j["trace"] = nullptr;
+  runs.push_back({"no trace and no reason", j, "/trace_not_written: None is not of type 'string'"});
+  j = Judged().ToJson();
+  j["trace_not_written"] = "x";
+  runs.push_back({"a trace and a reason", j, "/trace_not_written: 'x' is not of type 'null'"});
+  j = Judged().ToJson();
+  j.erase("trace_not_written");
+  runs.push_back({"judged run without trace_not_written", j,
+                  "/: 'trace_not_written' is a dependency of 'trace'"});
   ExpectRejected("--run", runs);
 }
 

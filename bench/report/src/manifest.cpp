@@ -1,10 +1,12 @@
 #include "faultbench/report/manifest.h"
 
 #include <fstream>
+#include <vector>
 #include <sstream>
 
 #include "faultbench/common/error.h"
 #include "faultbench/common/sha256.h"
+#include "summary_reader.h"
 
 namespace faultbench {
 namespace {
@@ -78,9 +80,14 @@ void CheckFile(const std::filesystem::path& out, const std::filesystem::path& li
 std::string FileSha256Hex(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file.string() + ": cannot read (for its SHA-256)");
-  std::stringstream text;
-  text << in.rdbuf();
-  return Sha256Hex(text.str());
+  Sha256 hash;
+  std::vector<char> buffer(1 << 20);
+  while (in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    hash.Update(buffer.data(), static_cast<std::size_t>(in.gcount()));
+  }
+  if (in.bad()) throw InputError(file.string() + ": cannot read (for its SHA-256)");
+  return hash.HexDigest();
 }
 
 std::string ManifestText(const std::vector<ManifestEntry>& entries) {
@@ -97,6 +104,19 @@ VerifyResult VerifyOutput(const std::filesystem::path& out) {
   VerifyResult result;
   CheckFile(out, out / "manifest.sha256", true, kManifestTag, &result);
   CheckFile(out, out / "report.sha256", false, kReportTag, &result);
+  // The traces that are absent by design (--trace): from the summary, which
+  // the manifest has just checked. An unreadable summary is already a
+  // problem above (or the folder has none); it only leaves this list empty.
+  try {
+    for (const report::RunView& r : report::ReadSuite(out).runs) {
+      if (r.full && r.trace_file.empty()) {
+        result.traces_not_written.push_back(r.case_name + "/" + r.controller + ": " +
+                                            r.trace_not_written);
+      }
+    }
+  } catch (const InputError& e) {
+    result.traces_not_written.push_back(std::string("(not listed: ") + e.what() + ")");
+  }
   return result;
 }
 

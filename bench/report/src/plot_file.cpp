@@ -1,8 +1,10 @@
 #include "faultbench/report/plot_file.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
@@ -12,7 +14,7 @@
 namespace faultbench {
 namespace {
 
-constexpr const char* kTag = "# faultbench plot v1";
+constexpr const char* kTag = "# faultbench plot v2";
 
 std::vector<double> Magnitude(const Trace& trace, const std::string& prefix) {
   const size_t x = trace.ColumnIndex(prefix + "_x"), y = trace.ColumnIndex(prefix + "_y"),
@@ -32,20 +34,16 @@ void AppendNumber(std::string* out, double v) {
   *out += buffer;
 }
 
-void AppendSection(std::string* out, const char* name, size_t window_ticks,
-                   const std::vector<double>& t,
-                   const std::vector<std::pair<std::string, std::vector<double>>>& signals) {
-  const size_t rows = t.size();
-  const size_t windows = (rows + window_ticks - 1) / window_ticks;
-  *out += "# section " + std::string(name) + " window_ticks=" + std::to_string(window_ticks) +
-          " windows=" + std::to_string(windows) + "\nt_s";
-  for (const auto& [n, v] : signals) *out += "," + n + "_min," + n + "_max";
-  *out += "\n";
-  for (size_t w = 0; w < windows; ++w) {
-    const size_t begin = w * window_ticks, end = std::min(rows, begin + window_ticks);
+using Signals = std::vector<std::pair<std::string, std::vector<double>>>;
+
+// One row per window [begin, end) of ticks.
+void AppendWindows(std::string* out, const std::vector<double>& t, const Signals& signals,
+                   const std::vector<std::pair<size_t, size_t>>& windows, bool with_ticks) {
+  for (const auto& [begin, end] : windows) {
     char buffer[40];
     std::snprintf(buffer, sizeof(buffer), "%.10g", t[begin]);
     *out += buffer;
+    if (with_ticks) *out += "," + std::to_string(end - begin);
     for (const auto& [n, v] : signals) {
       double lo = v[begin], hi = v[begin];
       for (size_t r = begin + 1; r < end; ++r) {
@@ -59,6 +57,46 @@ void AppendSection(std::string* out, const char* name, size_t window_ticks,
     }
     *out += "\n";
   }
+}
+
+std::string Header(const Signals& signals, bool with_ticks) {
+  std::string out = with_ticks ? "t_s,ticks" : "t_s";
+  for (const auto& [n, v] : signals) out += "," + n + "_min," + n + "_max";
+  return out + "\n";
+}
+
+// The plot section's windows: coarse, and fine in the coarse windows that
+// overlap a focus span.
+std::vector<std::pair<size_t, size_t>> PlotWindows(size_t rows, const std::vector<double>& t,
+                                                   const std::vector<double>& focus_s) {
+  const size_t coarse_windows = (rows + kPlotCoarseWindowTicks - 1) / kPlotCoarseWindowTicks;
+  std::vector<bool> fine(coarse_windows, false);
+  if (rows > 0) {
+    const double dt = rows > 1 ? (t[rows - 1] - t[0]) / static_cast<double>(rows - 1) : 1e-3;
+    for (const double f : focus_s) {
+      if (!std::isfinite(f) || dt <= 0.0) continue;
+      const double lo = (f - kPlotFocusHalfWidth_s - t[0]) / dt;
+      const double hi = (f + kPlotFocusHalfWidth_s - t[0]) / dt;
+      if (hi < 0.0 || lo > static_cast<double>(rows)) continue;
+      const size_t first = static_cast<size_t>(std::max(0.0, lo)) / kPlotCoarseWindowTicks;
+      const size_t last =
+          std::min(coarse_windows - 1,
+                   static_cast<size_t>(std::min(hi, static_cast<double>(rows))) / kPlotCoarseWindowTicks);
+      for (size_t w = first; w <= last; ++w) fine[w] = true;
+    }
+  }
+  std::vector<std::pair<size_t, size_t>> out;
+  for (size_t w = 0; w < coarse_windows; ++w) {
+    const size_t begin = w * kPlotCoarseWindowTicks, end = std::min(rows, begin + kPlotCoarseWindowTicks);
+    if (!fine[w]) {
+      out.emplace_back(begin, end);
+      continue;
+    }
+    for (size_t b = begin; b < end; b += kPlotFineWindowTicks) {
+      out.emplace_back(b, std::min(end, b + kPlotFineWindowTicks));
+    }
+  }
+  return out;
 }
 
 [[noreturn]] void Bad(const std::filesystem::path& file, size_t line, const std::string& what) {
@@ -97,31 +135,76 @@ std::vector<std::pair<std::string, std::vector<double>>> PlotSignals(const Trace
   return out;
 }
 
-std::string PlotFileText(const Trace& trace) {
+std::optional<double> TimeInDetail(const std::string& detail) {
+  const size_t at = detail.rfind("at t = ");
+  if (at == std::string::npos) return std::nullopt;
+  char* end = nullptr;
+  const double t = std::strtod(detail.c_str() + at + 7, &end);
+  if (end == detail.c_str() + at + 7) return std::nullopt;
+  return t;
+}
+
+PlotFocus PlotFocusOf(const RunResult& result) {
+  PlotFocus focus;
+  if (!result.details) return focus;
+  const RunDetails& d = *result.details;
+  for (const std::optional<double>& t :
+       {d.events.engage_start_s, d.events.unscrew_start_s, d.events.contact_loss_s,
+        d.events.screw_end_s, d.events.release_s, d.events.interaction_start_s}) {
+    if (t) focus.times_s.push_back(*t);
+  }
+  for (const std::optional<double>& t : d.fault_fired_at_s) {
+    if (t) focus.times_s.push_back(*t);
+  }
+  for (const CheckResult& c : d.checks) {
+    if (c.first_violation_s) focus.times_s.push_back(*c.first_violation_s);
+    if (const std::optional<double> t = TimeInDetail(c.detail)) focus.times_s.push_back(*t);
+  }
+  focus.all_golden_signals = d.golden && !d.golden->blessed && !d.golden->comparison.pass;
+  return focus;
+}
+
+std::string PlotFileText(const Trace& trace, const PlotFocus& focus) {
   FB_CHECK(trace.HasColumn("t_s"), "plot file: trace has no t_s column");
   const std::vector<double> t = trace.Column("t_s");
+  const size_t rows = trace.num_rows();
+  const Signals signals = PlotSignals(trace);
+  // Focus: the given times and each plot signal's extremes (the report's
+  // deciding window of a check without a time is at its signal's extreme).
+  std::vector<double> focus_s = focus.times_s;
+  for (const auto& [n, v] : signals) {
+    if (v.empty()) continue;
+    focus_s.push_back(t[static_cast<size_t>(std::max_element(v.begin(), v.end()) - v.begin())]);
+    focus_s.push_back(t[static_cast<size_t>(std::min_element(v.begin(), v.end()) - v.begin())]);
+  }
+  const std::vector<std::pair<size_t, size_t>> windows = PlotWindows(rows, t, focus_s);
   std::string out = std::string(kTag) + "\n";
-  out.reserve(4u << 20);
-  AppendSection(&out, "fine", kPlotFineWindowTicks, t, PlotSignals(trace));
-  std::vector<std::pair<std::string, std::vector<double>>> golden;
+  out += "# section plot windows=" + std::to_string(windows.size()) + "\n" + Header(signals, true);
+  AppendWindows(&out, t, signals, windows, true);
+  Signals golden;
   for (const std::string& s : SelectGoldenSignals(trace.columns())) {
-    golden.emplace_back(s, trace.Column(s));
+    if (focus.all_golden_signals || s == "f_ext_z") golden.emplace_back(s, trace.Column(s));
   }
   const auto golden_ticks = static_cast<size_t>(std::lround(kGoldenWindowS / 1e-3));
-  AppendSection(&out, "golden", golden_ticks, t, golden);
+  std::vector<std::pair<size_t, size_t>> golden_windows;
+  for (size_t b = 0; b < rows; b += golden_ticks) golden_windows.emplace_back(b, std::min(rows, b + golden_ticks));
+  out += "# section golden window_ticks=" + std::to_string(golden_ticks) +
+         " windows=" + std::to_string(golden_windows.size()) + "\n" + Header(golden, false);
+  AppendWindows(&out, t, golden, golden_windows, false);
   return out;
 }
 
-void WritePlotFile(const Trace& trace, const std::filesystem::path& path) {
-  const std::string text = PlotFileText(trace);
+void WritePlotFile(const Trace& trace, const PlotFocus& focus, const std::filesystem::path& path) {
+  const std::string text = PlotFileText(trace, focus);
   std::ofstream out(path, std::ios::binary);
   out << text;
+  out.close();
   if (!out) throw InputError(path.string() + ": cannot write the plot file");
 }
 
 PlotData ReadPlotFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot open the plot file (written by `faultbench run` beside trace.csv)");
+  if (!in) throw InputError(path.string() + ": cannot open the plot file (written by `faultbench run` into each run's folder)");
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
@@ -141,14 +224,23 @@ PlotData ReadPlotFile(const std::filesystem::path& path) {
     Bad(path, 1, "not a faultbench plot file: line 1 must be '" + std::string(kTag) + "'");
   }
   for (int s = 0; s < 2; ++s) {
-    PlotSection& section = s == 0 ? data.fine : data.golden;
-    const std::string name = s == 0 ? "fine" : "golden";
-    const std::string prefix = "# section " + name + " window_ticks=";
+    PlotSection& section = s == 0 ? data.plot : data.golden;
+    const bool variable = s == 0;  // the plot section's windows vary, with a ticks column
+    const std::string name = s == 0 ? "plot" : "golden";
+    const std::string prefix = "# section " + name + (variable ? " windows=" : " window_ticks=");
     if (!next_line(&line) || !line.starts_with(prefix)) {
-      Bad(path, line_no, "expected '" + prefix + "N windows=M'");
+      Bad(path, line_no, "expected '" + prefix + (variable ? "M'" : "N windows=M'"));
     }
     size_t windows = 0;
-    {
+    if (variable) {
+      const std::string rest(line.substr(prefix.size()));
+      unsigned long count = 0;
+      char tail = 0;
+      if (std::sscanf(rest.c_str(), "%lu%c", &count, &tail) != 1) {
+        Bad(path, line_no, "bad section line '" + std::string(line) + "'");
+      }
+      windows = count;
+    } else {
       const std::string rest(line.substr(prefix.size()));
       unsigned long ticks = 0, count = 0;
       char tail = 0;
@@ -158,10 +250,13 @@ PlotData ReadPlotFile(const std::filesystem::path& path) {
       section.window_ticks = ticks;
       windows = count;
     }
-    if (!next_line(&line) || !line.starts_with("t_s")) Bad(path, line_no, "expected the header 't_s,...'");
+    const std::string_view lead = variable ? "t_s,ticks" : "t_s";
+    if (!next_line(&line) || !line.starts_with(lead)) {
+      Bad(path, line_no, "expected the header '" + std::string(lead) + ",...'");
+    }
     std::vector<std::vector<double>*> columns;
     {
-      std::string_view rest = line.substr(3);
+      std::string_view rest = line.substr(lead.size());
       std::vector<std::string> fields;
       while (!rest.empty()) {
         if (rest[0] != ',') Bad(path, line_no, "bad header");
@@ -187,19 +282,35 @@ PlotData ReadPlotFile(const std::filesystem::path& path) {
       }
     }
     section.t_s.reserve(windows);
+    const size_t lead_columns = variable ? 2 : 1;
     for (size_t w = 0; w < windows; ++w) {
       if (!next_line(&line)) Bad(path, line_no, "truncated: " + std::to_string(w) + " of " + std::to_string(windows) + " rows of section " + name);
       const char* p = line.data();
       const char* end = p + line.size();
-      for (size_t c = 0; c <= columns.size(); ++c) {
+      const size_t last = columns.size() + lead_columns - 1;
+      for (size_t c = 0; c <= last; ++c) {
         double v = 0.0;
         const auto [ptr, ec] = std::from_chars(p, end, v);
-        if (ec != std::errc() || (ptr != end && *ptr != ',') || (c == columns.size()) != (ptr == end)) {
+        if (ec != std::errc() || (ptr != end && *ptr != ',') || (c == last) != (ptr == end)) {
           Bad(path, line_no, "column " + std::to_string(c + 1) + ": bad number or wrong column count");
         }
-        (c == 0 ? section.t_s : *columns[c - 1]).push_back(v);
+        if (c == 0) {
+          if (!section.t_s.empty() && !(v > section.t_s.back())) {
+            Bad(path, line_no, "column 1: window start " + std::string(p, ptr) +
+                                   " s does not follow the previous window's");
+          }
+          section.t_s.push_back(v);
+        } else if (c == 1 && variable) {
+          if (!(v >= 1.0 && v == std::floor(v) && v <= 1e9)) {
+            Bad(path, line_no, "column 2: ticks " + std::string(p, ptr) + " must be a whole number >= 1");
+          }
+          section.ticks.push_back(static_cast<size_t>(v));
+        } else {
+          columns[c - lead_columns]->push_back(v);
+        }
         p = ptr + 1;
       }
+      if (!variable) section.ticks.push_back(section.window_ticks);
     }
   }
   if (next_line(&line)) Bad(path, line_no, "extra text after the last section");

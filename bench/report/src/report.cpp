@@ -116,15 +116,9 @@ std::string Formula(const std::string& name) {
   return "see the detail";
 }
 
-/// "at t = 12.3 s" in a check's detail, for the time of its worst value.
-std::optional<double> DetailTime(const std::string& detail) {
-  const size_t at = detail.rfind("at t = ");
-  if (at == std::string::npos) return std::nullopt;
-  char* end = nullptr;
-  const double t = std::strtod(detail.c_str() + at + 7, &end);
-  if (end == detail.c_str() + at + 7) return std::nullopt;
-  return t;
-}
+/// "at t = 12.3 s" in a check's detail, for the time of its worst value
+/// (the same reading the plot file's fine windows are placed by).
+std::optional<double> DetailTime(const std::string& detail) { return TimeInDetail(detail); }
 
 struct RunData {
   const RunView* run = nullptr;
@@ -211,7 +205,7 @@ std::optional<Decider> FindDecider(const RunView& r, const PlotData& plot,
     } else {
       continue;
     }
-    if (!plot.fine.Has(d.signal)) continue;
+    if (!plot.plot.Has(d.signal)) continue;
     const std::optional<double> m = MarginPercent(c);
     if (!m) continue;
     // Failed checks first, then the smallest margin.
@@ -224,12 +218,12 @@ std::optional<Decider> FindDecider(const RunView& r, const PlotData& plot,
     } else if (c.first_violation_s) {
       d.t_s = *c.first_violation_s;
     } else {
-      const std::vector<double>& v = c.lower_bound ? plot.fine.min.at(d.signal) : plot.fine.max.at(d.signal);
+      const std::vector<double>& v = c.lower_bound ? plot.plot.min.at(d.signal) : plot.plot.max.at(d.signal);
       size_t k = 0;
       for (size_t i = 1; i < v.size(); ++i) {
         if (c.lower_bound ? v[i] < v[k] : v[i] > v[k]) k = i;
       }
-      d.t_s = plot.fine.t_s.empty() ? 0.0 : plot.fine.t_s[k];
+      d.t_s = plot.plot.t_s.empty() ? 0.0 : plot.plot.t_s[k];
     }
     best = d;
     best_margin = key;
@@ -631,14 +625,15 @@ void Builder::ContactTable() {
             cell("iso_quasi_static_force_") + cell("iso_transfer_energy_") + "<td class=\"v-" +
             r.verdict + "\">" + r.verdict + "</td><td>" +
             (r.golden.pass ? "match" : "<b>differs</b>") + "</td></tr><tr class=\"repro\"><td colspan=\"8\">"
-            "reproduce: <code class=\"cmd\">" + H(Reproduce(r)) + "</code> → trace SHA-256 <code>" +
+            "reproduce: <code class=\"cmd\">" + H(Reproduce(r)) + "</code> → fingerprint <code>" +
             H(r.trace_sha256) + "</code></td></tr>";
     }
   }
   if (rows == 0) h_ += "<tr><td colspan=\"8\">no run has a channel assigned to a body region</td></tr>";
   h_ += "</tbody></table><p class=\"note\">Reproduce: run the command from a checkout of commit <code>" +
         H(s_.git_commit) + "</code>; its <code>OUT/&lt;case&gt;/&lt;controller&gt;/summary.json</code> "
-        "must show the trace SHA-256 above (the trace is bit-identical).</p></section>";
+        "must show the fingerprint above (<code>trace_sha256</code>: SHA-256 over the samples; "
+        "the trace is bit-identical).</p></section>";
 }
 
 void Builder::RunPage(const RunData& d) {
@@ -654,15 +649,19 @@ void Builder::RunPage(const RunData& d) {
     h_ += "<p>No trace: " + H(r.status) + ": " + H(r.message) + "</p></section>";
     return;
   }
-  h_ += "<p class=\"note\">Trace <code>" + H(r.case_name + "/" + r.controller + "/" + r.trace_file) +
-        "</code>, SHA-256 <code>" + H(r.trace_sha256) + "</code>; " + Num(r.duration_s, 6) +
-        " s simulated. Reproduce: <code class=\"cmd\">" + H(Reproduce(r)) + "</code></p>";
+  h_ += "<p class=\"note\">" +
+        (r.trace_file.empty()
+             ? "No full-rate trace: " + H(r.trace_not_written) + ". "
+             : "Trace <code>" + H(r.case_name + "/" + r.controller + "/" + r.trace_file) + "</code>. ") +
+        "Fingerprint (SHA-256 over the samples) <code>" + H(r.trace_sha256) + "</code>; " +
+        Num(r.duration_s, 6) + " s simulated. Reproduce: <code class=\"cmd\">" + H(Reproduce(r)) +
+        "</code></p>";
   const PlotData& p = *d.plot;
   const std::vector<SvgShade> shades = PhaseShades(r);
   const std::vector<SvgVLine> events = EventLines(r);
-  const double t_end = p.fine.t_s.empty() ? r.duration_s : std::max(r.duration_s, p.fine.t_s.back());
+  const double t_end = p.plot.t_s.empty() ? r.duration_s : std::max(r.duration_s, p.plot.t_s.back());
   auto series = [&](const std::string& sig, const std::string& label, size_t color, double scale = 1.0) {
-    return SvgSeries{label, Palette::For(color), &p.fine.t_s, &p.fine.min.at(sig), &p.fine.max.at(sig), scale, false};
+    return SvgSeries{label, Palette::For(color), &p.plot.t_s, &p.plot.min.at(sig), &p.plot.max.at(sig), scale, false};
   };
   // 1. Contact forces.
   {
@@ -674,10 +673,10 @@ void Builder::RunPage(const RunData& d) {
     plot.shades = shades;
     plot.vlines = events;
     size_t color = 0;
-    for (const std::string& name : p.fine.names) {
+    for (const std::string& name : p.plot.names) {
       if (!name.starts_with("f_") || !name.ends_with("_peak")) continue;
       const std::string ch = name.substr(2, name.size() - 7);
-      const auto& mx = p.fine.max.at(name);
+      const auto& mx = p.plot.max.at(name);
       const bool judged = std::any_of(r.checks.begin(), r.checks.end(),
                                       [&](const CheckView& c) { return CheckChannel(c.name) == ch; });
       // A run with no ticks has empty envelopes: nothing to draw for it.
@@ -691,7 +690,7 @@ void Builder::RunPage(const RunData& d) {
         if (c.name == "iso_quasi_static_force_" + ch) plot.hlines.push_back({c.limit, ch + " quasi-static limit", "#7b3294"});
       }
     }
-    if (p.fine.Has("f_ext_n")) plot.series.push_back(series("f_ext_n", "|O_F_ext| (estimate)", 7));
+    if (p.plot.Has("f_ext_n")) plot.series.push_back(series("f_ext_n", "|O_F_ext| (estimate)", 7));
     h_ += "<figure class=\"plot-forces\">" + plot.Render() + "</figure>";
   }
   // 2. The deciding windows: of the smallest margin, and of the smallest
@@ -721,7 +720,7 @@ void Builder::RunPage(const RunData& d) {
           "<figcaption>" + H(c.name) + ": value " + Num(c.value) + " " + H(c.unit) + ", limit " +
           Num(c.limit) + " " + H(c.unit) + ", margin " + H(MarginText(c)) + (c.passed ? ", passed" : ", <b>failed</b>") +
           (c.first_violation_s ? "; first violation at t = " + Num(*c.first_violation_s, 7) + " s" : std::string()) +
-          ". Drawn from 5 ms min/max envelopes of the trace.</figcaption></figure>";
+          ". Drawn from min/max envelopes of the trace (5 ms windows around events, checks and extremes, 25 ms elsewhere).</figcaption></figure>";
   }
   // 3. Golden band.
   if (r.golden.present && !r.golden.blessed) {
@@ -790,13 +789,13 @@ void Builder::RunPage(const RunData& d) {
     plot.t1_s = t_end;
     plot.shades = shades;
     plot.vlines = events;
-    if (p.fine.Has("e_total_j")) plot.series.push_back(series("e_total_j", "E_total", 0));
-    if (p.fine.Has("e_kin_j")) plot.series.push_back(series("e_kin_j", "E_kin", 2));
+    if (p.plot.Has("e_total_j")) plot.series.push_back(series("e_total_j", "E_total", 0));
+    if (p.plot.Has("e_kin_j")) plot.series.push_back(series("e_kin_j", "E_kin", 2));
     for (const CheckView& c : r.checks) {
       if (c.name == "energy_total") plot.hlines.push_back({c.limit, "Ē_total " + Num(c.limit) + " J", "#d62728"});
     }
     h_ += "<div class=\"pair\"><figure>" + plot.Render() + "</figure>";
-    if (p.fine.Has("ctl_e_tank_j")) {
+    if (p.plot.Has("ctl_e_tank_j")) {
       SvgPlot tank;
       tank.width = 550;
       tank.height = 230;
@@ -812,7 +811,7 @@ void Builder::RunPage(const RunData& d) {
       }
       h_ += "<figure>" + tank.Render() + "</figure>";
     }
-    if (p.fine.Has("p_ctrl_w")) {
+    if (p.plot.Has("p_ctrl_w")) {
       SvgPlot power;
       power.width = 550;
       power.height = 230;
@@ -828,7 +827,7 @@ void Builder::RunPage(const RunData& d) {
     // 5. TCP height and screw rise.
     for (const auto& [sig, title, unit] : std::vector<std::tuple<std::string, std::string, std::string>>{
              {"tcp_z", "TCP height", "m"}, {"screw_rise_m", "Screw rise", "m"}}) {
-      if (!p.fine.Has(sig)) continue;
+      if (!p.plot.Has(sig)) continue;
       SvgPlot plot2;
       plot2.width = 550;
       plot2.height = 230;
@@ -992,9 +991,9 @@ void Builder::Deviations() {
 void Builder::Integrity() {
   h_ += "<section id=\"integrity\"><h2>9. Integrity</h2><p>Report id <code>" + id_ +
         "</code> = SHA-256 of <code>manifest.sha256</code> in the output folder, which lists every "
-        "file below. The traces' hashes are those their runs recorded when they wrote them "
-        "(<code>trace_sha256</code> in summary.json); every other hash was computed when this "
-        "report was rendered. <code>report.sha256</code> holds the hashes of the manifest, this file and "
+        "file below, each hashed when this report was rendered (a run's fingerprint, "
+        "<code>trace_sha256</code> in summary.json, is over its samples, not a file; runs that "
+        "passed under <code>--trace failed</code> keep no trace.csv). <code>report.sha256</code> holds the hashes of the manifest, this file and "
         "<code>summary.md</code>. Check offline: <code class=\"cmd\">faultbench verify OUT</code> "
         "(or <code>sha256sum</code> of each file).</p><table class=\"grid manifest\"><thead><tr>"
         "<th>role</th><th>file</th><th>bytes</th><th>SHA-256</th></tr></thead><tbody>";
@@ -1153,8 +1152,7 @@ std::vector<ManifestEntry> BuildManifest(const std::filesystem::path& out, const
                                          std::vector<std::string>* deviations) {
   std::vector<ManifestEntry> entries;
   std::set<std::string> seen;
-  auto add = [&](const std::string& role, const std::filesystem::path& file, const std::string& shown,
-                 const std::string& recorded_sha256 = "") {
+  auto add = [&](const std::string& role, const std::filesystem::path& file, const std::string& shown) {
     if (!seen.insert(shown).second) return;
     ManifestEntry e;
     e.role = role;
@@ -1162,10 +1160,7 @@ std::vector<ManifestEntry> BuildManifest(const std::filesystem::path& out, const
     std::error_code ec;
     e.bytes = std::filesystem::file_size(file, ec);
     if (ec) throw InputError(file.string() + ": cannot read (for the manifest): " + ec.message());
-    // A trace's hash is the one its run recorded as it wrote the file (the
-    // hash of the CSV text); hashing 1 GB of traces again would take most of
-    // the report's time. `faultbench verify` rehashes every file.
-    e.sha256 = recorded_sha256.empty() ? FileSha256Hex(file) : recorded_sha256;
+    e.sha256 = FileSha256Hex(file);
     entries.push_back(e);
   };
   auto inside = [&](const std::string& role, const std::filesystem::path& rel) { add(role, out / rel, rel.string()); };
@@ -1195,7 +1190,9 @@ std::vector<ManifestEntry> BuildManifest(const std::filesystem::path& out, const
     if (!r.full) continue;
     const std::filesystem::path dir = std::filesystem::path(r.case_name) / r.controller;
     inside("run-summary", dir / "summary.json");
-    add("trace", out / dir / r.trace_file, (dir / r.trace_file).string(), r.trace_sha256);
+    // A trace is hashed as a file like every other; a run that wrote none
+    // (--trace) has none listed (its summary says why; verify names them).
+    if (!r.trace_file.empty()) inside("trace", dir / r.trace_file);
     inside("plot", dir / "plot.csv");
     if (r.golden.present) {
       if (std::filesystem::exists(r.golden.file)) {

@@ -90,7 +90,12 @@ RunView ReadRun(const Reader& r, const nlohmann::json& j, const std::string& p) 
   run.full = !(run.verdict == "error" && !j.contains("checks"));
   if (!run.full) return run;
   run.duration_s = r.Number(j, p, "duration_s");
-  run.trace_file = r.String(j, p, "trace");
+  // trace: the file name, or null with trace_not_written saying why.
+  if (const nlohmann::json& t = r.Need(j, p, "trace"); t.is_null()) {
+    run.trace_not_written = r.String(j, p, "trace_not_written");
+  } else {
+    run.trace_file = r.String(j, p, "trace");
+  }
   run.trace_sha256 = r.String(j, p, "trace_sha256");
   run.metrics = r.Need(j, p, "metrics");
   if (!run.metrics.is_object()) r.Fail(p + "/metrics", "must be an object");

@@ -39,7 +39,10 @@ struct RunView {
   bool full = false;
   bool input_error = false;
   double duration_s = 0.0;
-  std::string trace_file;
+  /// trace.csv's name in the run folder; empty when the run wrote none,
+  /// then `trace_not_written` says why.
+  std::string trace_file, trace_not_written;
+  /// The fingerprint: SHA-256 over the samples (not of trace.csv).
   std::string trace_sha256;
   std::vector<CheckView> checks;
   std::vector<std::string> notes, expected_failures;

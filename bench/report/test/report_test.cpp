@@ -19,6 +19,7 @@
 #include "faultbench/report/plot_file.h"
 #include "faultbench/report/report.h"
 #include "faultbench/report/svg.h"
+#include "scratch_dir.h"
 
 namespace faultbench {
 namespace {
@@ -78,8 +79,9 @@ struct Folder {
     fs::create_directories(out / "human_push" / "ctrl");
     setenv("FAULTBENCH_DATA_DIR", FAULTBENCH_SOURCE_DIR, 1);
     const Trace trace = SyntheticTrace(300.0);
-    const std::string sha = trace.WriteCsv(out / "human_push" / "ctrl" / "trace.csv");
-    WritePlotFile(trace, out / "human_push" / "ctrl" / "plot.csv");
+    trace.WriteCsv(out / "human_push" / "ctrl" / "trace.csv");
+    const std::string sha = trace.Fingerprint();
+    WritePlotFile(trace, PlotFocus{{1.234}, true}, out / "human_push" / "ctrl" / "plot.csv");
     GoldenMetadata meta;
     meta.case_name = "human_push";
     meta.controller = "ctrl";
@@ -91,7 +93,8 @@ struct Folder {
     nlohmann::json run = {
         {"case", "human_push"}, {"controller", "ctrl"}, {"status", "completed"}, {"message", ""},
         {"violation", nullptr}, {"duration_s", 2.0}, {"simulated_s", 2.0}, {"wall_s", 0.1},
-        {"trace", "trace.csv"}, {"trace_sha256", sha},
+        {"trace", "trace.csv"}, {"trace_mode", "all"}, {"trace_not_written", nullptr},
+        {"trace_sha256", sha},
         {"events", {{"engage_start_s", 0.5}, {"unscrew_start_s", nullptr}, {"contact_loss_s", nullptr},
                     {"screw_end_s", nullptr}, {"release_s", nullptr}, {"interaction_start_s", 1.0}}},
         {"faults", {{{"fired_at_s", 1.2}}}},
@@ -113,6 +116,19 @@ struct Folder {
     WriteAll(out / "summary.json", suite.dump(2));
   }
   ~Folder() { fs::remove_all(root); }
+  // As a run under --trace failed that passed would leave it: no trace.csv,
+  // its summaries saying why.
+  void MakeLean() {
+    fs::remove(out / "human_push" / "ctrl" / "trace.csv");
+    for (const fs::path& file : {out / "summary.json", out / "human_push" / "ctrl" / "summary.json"}) {
+      nlohmann::json j = nlohmann::json::parse(ReadAll(file));
+      nlohmann::json& run = j.contains("runs") ? j["runs"][0] : j;
+      run["trace"] = nullptr;
+      run["trace_mode"] = "failed";
+      run["trace_not_written"] = "--trace failed (the default): the run passed";
+      WriteAll(file, j.dump(2));
+    }
+  }
   ReportResult Render(long long date = 1700000000) const {
     ReportOptions o;
     o.out = out;
@@ -164,26 +180,133 @@ TEST(Decimation, TheSvgPathReachesTheSpike) {
   EXPECT_NE(d.find(",26.0"), std::string::npos) << d;
 }
 
+// Index of the plot-section window that starts at `t_s` (-1 if none).
+long WindowAt(const PlotSection& p, double t_s) {
+  for (size_t i = 0; i < p.t_s.size(); ++i) {
+    if (std::abs(p.t_s[i] - t_s) < 1e-9) return static_cast<long>(i);
+  }
+  return -1;
+}
+
 TEST(PlotFile, RoundTripKeepsTheEnvelopeOfEachWindow) {
   const Trace trace = SyntheticTrace(300.0);
-  const fs::path file = fs::temp_directory_path() / "fb_plot_roundtrip.csv";
-  WritePlotFile(trace, file);
+  const testing::ScratchDir dir("plot_roundtrip");
+  const fs::path file = dir / "plot.csv";
+  WritePlotFile(trace, PlotFocus{{1.234}, true}, file);
   const PlotData p = ReadPlotFile(file);
-  ASSERT_EQ(p.fine.window_ticks, kPlotFineWindowTicks);
-  ASSERT_EQ(p.fine.t_s.size(), 400u);
-  // Window 246 holds ticks 1230..1234: the spike.
-  EXPECT_EQ(p.fine.max.at("f_human_peak")[246], 300.0);
-  EXPECT_NEAR(p.fine.min.at("f_human_peak")[246], 20.0 + 5.0 * std::sin(1.230), 1e-5);
-  // e_total = e_kin(k-1) + u_spring(k).
-  EXPECT_NEAR(p.fine.max.at("e_total_j")[10], 0.01 * 0.053 + 0.02, 1e-7);
+  fs::remove(file);
+  EXPECT_EQ(p.plot.window_ticks, 0u);  // windows vary
+  // The windows tile the run: each starts where the one before ended.
+  size_t ticks = 0;
+  for (size_t i = 0; i < p.plot.t_s.size(); ++i) {
+    EXPECT_NEAR(p.plot.t_s[i], ticks * 1e-3, 1e-9) << i;
+    ticks += p.plot.ticks[i];
+  }
+  EXPECT_EQ(ticks, 2000u);
+  // Fine (5 ms) around the focus: the window of ticks 1230..1234 holds the spike.
+  const long spike = WindowAt(p.plot, 1.230);
+  ASSERT_GE(spike, 0);
+  EXPECT_EQ(p.plot.ticks[spike], kPlotFineWindowTicks);
+  EXPECT_EQ(p.plot.max.at("f_human_peak")[spike], 300.0);
+  EXPECT_NEAR(p.plot.min.at("f_human_peak")[spike], 20.0 + 5.0 * std::sin(1.230), 1e-5);
+  // Coarse (25 ms) far from every focus time (1.234 s; the signals' extremes
+  // at 0, 1.0 (phase), 1.571 (sin) and 1.999 s): 0.4 s and 0.5 s. The contact starts
+  // after 0.5 s: max over ticks 500..524 is the force at 0.524 s.
+  for (const double t : {0.4, 0.5}) {
+    const long w = WindowAt(p.plot, t);
+    ASSERT_GE(w, 0) << t;
+    EXPECT_EQ(p.plot.ticks[w], kPlotCoarseWindowTicks) << t;
+  }
+  EXPECT_EQ(p.plot.max.at("f_human_peak")[WindowAt(p.plot, 0.4)], 0.0);
+  EXPECT_EQ(p.plot.min.at("f_human_peak")[WindowAt(p.plot, 0.5)], 0.0);
+  EXPECT_NEAR(p.plot.max.at("f_human_peak")[WindowAt(p.plot, 0.5)], 20.0 + 5.0 * std::sin(0.524), 1e-5);
+  // Fine within 0.3 s of a focus time, not beyond: after the extremes at
+  // t = 0, the 25 ms window that holds 0.3 s is fine, the next is not.
+  EXPECT_GE(WindowAt(p.plot, 0.295), 0);
+  EXPECT_LT(WindowAt(p.plot, 0.330), 0);
+  EXPECT_GE(WindowAt(p.plot, 0.325), 0);
+  // e_total = e_kin(k-1) + u_spring(k), at 0.05 s (fine: the extremes at 0).
+  const long w50 = WindowAt(p.plot, 0.050);
+  ASSERT_GE(w50, 0);
+  EXPECT_NEAR(p.plot.max.at("e_total_j")[w50], 0.01 * 0.053 + 0.02, 1e-7);
   EXPECT_EQ(p.golden.window_ticks, 25u);
   EXPECT_EQ(p.golden.max.at("f_human_peak")[49], 300.0);
+}
+
+TEST(PlotFile, APassingRunKeepsOnlyTheGoldenSignalTheReportDraws) {
+  const std::string all = PlotFileText(SyntheticTrace(300.0), PlotFocus{{}, true});
+  const std::string lean = PlotFileText(SyntheticTrace(300.0), PlotFocus{{}, false});
+  const testing::ScratchDir dir("plot_lean");
+  const fs::path file = dir / "plot.csv";
+  WriteAll(file, lean);
+  const PlotData p = ReadPlotFile(file);
+  fs::remove(file);
+  EXPECT_EQ(p.golden.names, std::vector<std::string>{"f_ext_z"});
+  EXPECT_LT(lean.size(), all.size());
+  // The plot section does not depend on it.
+  EXPECT_EQ(lean.substr(0, lean.find("# section golden")), all.substr(0, all.find("# section golden")));
+}
+
+TEST(PlotFile, FocusOfAJudgedRunIsItsEventsFaultsAndChecks) {
+  RunResult r;
+  RunDetails& d = r.details.emplace();
+  d.events.engage_start_s = 0.5;
+  d.events.contact_loss_s = 9.5;
+  d.fault_fired_at_s = {9.25, std::nullopt};
+  CheckResult c;
+  c.name = "iso_transient_force_human";
+  c.first_violation_s = 22.5;
+  c.detail = "largest force 300 N at t = 22.625 s";
+  d.checks = {c};
+  CheckResult quiet;
+  quiet.name = "energy_total";
+  quiet.detail = "no time here";
+  d.checks.push_back(quiet);
+  d.golden.emplace().comparison.pass = true;
+  PlotFocus f = PlotFocusOf(r);
+  EXPECT_EQ(f.times_s, (std::vector<double>{0.5, 9.5, 9.25, 22.5, 22.625}));
+  EXPECT_FALSE(f.all_golden_signals);
+  d.golden->comparison.pass = false;
+  EXPECT_TRUE(PlotFocusOf(r).all_golden_signals);
+  d.golden->blessed = true;
+  EXPECT_FALSE(PlotFocusOf(r).all_golden_signals);
+  EXPECT_TRUE(PlotFocusOf(RunResult{}).times_s.empty());
+  EXPECT_EQ(TimeInDetail("max 3 N at t = 1.5 s, then at t = 2.25 s"), 2.25);
+  EXPECT_FALSE(TimeInDetail("at t = soon").has_value());
+}
+
+TEST(PlotFile, WindowsThatDoNotFollowOrHaveNoTicksAreRejected) {
+  const testing::ScratchDir dir("plot_ticks");
+  const fs::path file = dir / "plot.csv";
+  const std::string good = PlotFileText(SyntheticTrace(1.0), PlotFocus{});
+  // Line 4 is the first window "0,5,...", line 5 the second "0.005,5,...".
+  const size_t l4 = good.find('\n', good.find('\n', good.find('\n') + 1) + 1) + 1;
+  const size_t l5 = good.find('\n', l4) + 1;
+  std::string text = good;
+  text.replace(l4, good.find(',', l4) - l4 + 2, "0,0");
+  WriteAll(file, text);
+  try {
+    ReadPlotFile(file);
+    FAIL() << "accepted 0 ticks";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), file.string() + ":4: column 2: ticks 0 must be a whole number >= 1");
+  }
+  text = good;
+  text.replace(l5, good.find(',', l5) - l5, "0");
+  WriteAll(file, text);
+  try {
+    ReadPlotFile(file);
+    FAIL() << "accepted a window starting where the one before did";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              file.string() + ":5: column 1: window start 0 s does not follow the previous window's");
+  }
   fs::remove(file);
 }
 
 TEST(PlotFile, ABadNumberIsReportedWithFileAndLine) {
   const fs::path file = fs::temp_directory_path() / "fb_plot_bad.csv";
-  std::string text = PlotFileText(SyntheticTrace(1.0));
+  std::string text = PlotFileText(SyntheticTrace(1.0), PlotFocus{});
   const size_t third = text.find('\n', text.find('\n', text.find('\n') + 1) + 1);
   text.replace(third + 1, 1, "x");
   WriteAll(file, text);
@@ -238,6 +361,7 @@ TEST(Verify, PassesFreshAndNamesTheFileAfterOneChangedByte) {
   f.Render();
   VerifyResult v = VerifyOutput(f.out);
   EXPECT_TRUE(v.problems.empty()) << v.problems.front();
+  EXPECT_TRUE(v.traces_not_written.empty());
   EXPECT_GE(v.files_checked, 8u);
   for (const fs::path& file : {f.out / "human_push/ctrl/trace.csv", f.golden_file, f.out / "summary.json"}) {
     const std::string original = ReadAll(file);
@@ -254,6 +378,21 @@ TEST(Verify, PassesFreshAndNamesTheFileAfterOneChangedByte) {
   v = VerifyOutput(f.out);
   ASSERT_EQ(v.problems.size(), 1u);
   EXPECT_EQ(v.problems[0], (f.out / "human_push/ctrl/plot.csv").string() + ": missing (listed in manifest.sha256)");
+}
+
+TEST(Report, ALeanFolderIsRenderedFromItsPlotFileAndVerifiedWithoutTheTrace) {
+  Folder f;
+  f.MakeLean();
+  const std::string html = ReadAll(f.Render().html);
+  EXPECT_NE(html.find("No full-rate trace: --trace failed (the default): the run passed. "), std::string::npos);
+  EXPECT_NE(html.find("class=\"plot-decider\" data-check=\"iso_transient_force_human\""), std::string::npos);
+  EXPECT_NE(html.find("class=\"plot-golden\" data-signal=\"f_human_peak\""), std::string::npos);
+  const std::string manifest = ReadAll(f.out / "manifest.sha256");
+  EXPECT_EQ(manifest.find("trace.csv"), std::string::npos) << manifest;
+  const VerifyResult v = VerifyOutput(f.out);
+  EXPECT_TRUE(v.problems.empty()) << v.problems.front();
+  EXPECT_EQ(v.traces_not_written,
+            std::vector<std::string>{"human_push/ctrl: --trace failed (the default): the run passed"});
 }
 
 TEST(Verify, AChangedReportIsNamed) {

@@ -81,10 +81,19 @@ std::optional<std::string> PrefixRerunDifference(const SuiteItem& item, const Ru
     record.controller = item.controller_label;
     const std::optional<std::string> nondeterminism =
         PrefixRerunDifference(item, record, make_controller, faults, settings);
-    const std::string sha = record.outcome.trace.WriteCsv(folder / "trace.csv");
-    WritePlotFile(record.outcome.trace, folder / "plot.csv");
-    WriteJsonFile(folder / "summary.json",
-                  EvaluateRun(item, record, sha, options, settings, nondeterminism).ToJson());
+    const Trace& trace = record.outcome.trace;
+    RunResult result =
+        EvaluateRun(item, record, trace.Fingerprint(), options, settings, nondeterminism);
+    RunDetails& details = *result.details;
+    details.trace_mode = options.trace;
+    details.trace_not_written = TraceNotWrittenReason(options.trace, result.verdict);
+    if (details.trace_not_written.empty()) {
+      trace.WriteCsv(folder / "trace.csv");
+    } else {
+      details.trace_file.clear();
+    }
+    WritePlotFile(trace, PlotFocusOf(result), folder / "plot.csv");
+    WriteJsonFile(folder / "summary.json", result.ToJson());
   } catch (const std::exception& e) {
     // Bad input was checked before the suite started; anything here is a
     // failure of this run, recorded as its error.
@@ -141,6 +150,18 @@ std::vector<CheckResult> TaskChecks(const SuiteItem& item, const RunRecord& reco
 }
 
 }  // namespace
+
+std::string TraceNotWrittenReason(TraceMode mode, Verdict verdict) {
+  switch (mode) {
+    case TraceMode::kAll: return "";
+    case TraceMode::kNone: return "--trace none: no run writes trace.csv";
+    case TraceMode::kFailed:
+      if (verdict != Verdict::kPass) return "";
+      return "--trace failed (the default): the run passed, so only runs that fail or error "
+             "write trace.csv; run with --trace all to keep it";
+  }
+  return "";
+}
 
 std::filesystem::path RunFolder(const SuiteItem& item) {
   return std::filesystem::path(item.scenario.name) / item.controller_label;

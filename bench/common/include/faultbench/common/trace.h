@@ -1,5 +1,6 @@
 // A run's trace: fixed, named columns sampled at the control rate, kept in
-// memory and written as CSV. Its SHA-256 identifies the run bit for bit.
+// memory and written as CSV when asked. Its fingerprint (SHA-256 over the
+// samples, Fingerprint()) identifies the run bit for bit.
 #pragma once
 
 #include <filesystem>
@@ -34,13 +35,18 @@ class Trace {
 
   /// CSV text: a header line of column names, then one line per row. Numbers
   /// are written in the shortest form that reads back to the same double
-  /// (std::to_chars), so the text, and its hash, is a bit-exact image.
+  /// (std::to_chars), so the text is a bit-exact image of the samples
+  /// (except NaN payloads and signs, which no text keeps).
   std::string ToCsv() const;
-  /// SHA-256 of ToCsv(), lower-case hex.
-  std::string Sha256() const;
-  /// Writes ToCsv() to `path` and returns its SHA-256. Throws InputError if
-  /// the file cannot be written.
-  std::string WriteCsv(const std::filesystem::path& path) const;
+  /// Writes ToCsv() to `path`, in pieces (the whole text is never held in
+  /// memory). Throws InputError naming the file if it cannot be written.
+  void WriteCsv(const std::filesystem::path& path) const;
+  /// The determinism fingerprint: lower-case hex SHA-256 of the bytes
+  ///   "faultbench samples v1\n" + the column names joined by ',' + "\n"
+  /// followed by every sample in row order (row 0 column 0, row 0 column 1,
+  /// ...) as IEEE 754 binary64, little-endian, 8 bytes each. Independent of
+  /// whether or how the trace is written.
+  std::string Fingerprint() const;
 
  private:
   std::vector<std::string> columns_;

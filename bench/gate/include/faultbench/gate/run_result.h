@@ -27,6 +27,15 @@ std::string RunStatusName(RunStatus status);
 /// Inverse of VerdictName ("pass", "fail", "error"); nullopt otherwise.
 std::optional<Verdict> ParseVerdict(const std::string& name);
 
+/// Which runs write their full-rate trace.csv (`--trace`): only those whose
+/// verdict is fail or error (the default), every run, or none.
+enum class TraceMode { kFailed, kAll, kNone };
+
+/// "failed", "all", "none".
+std::string TraceModeName(TraceMode mode);
+/// Inverse of TraceModeName; nullopt otherwise.
+std::optional<TraceMode> ParseTraceMode(const std::string& name);
+
 /// When the task's phases happened, s (empty where it did not happen).
 struct RunEventTimes {
   std::optional<double> engage_start_s, unscrew_start_s, contact_loss_s, screw_end_s, release_s,
@@ -53,8 +62,14 @@ struct RunDetails {
   /// Trace rows × control period, s; simulated time, s.
   double duration_s = 0.0;
   double simulated_s = 0.0;
-  /// Trace file name, relative to the run's folder.
+  /// Trace file name, relative to the run's folder; empty when the run
+  /// wrote none (then `trace_not_written` says why).
   std::string trace_file;
+  /// The --trace mode the run ran with.
+  TraceMode trace_mode = TraceMode::kFailed;
+  /// Why no trace.csv was written (e.g. "--trace failed: the verdict is
+  /// pass"); empty when it was.
+  std::string trace_not_written;
   RunEventTimes events;
   /// When each of the case's faults fired, s (case order; empty: never).
   std::vector<std::optional<double>> fault_fired_at_s;
@@ -81,7 +96,9 @@ struct RunResult {
   std::vector<std::string> reasons;
   /// Wall time of the run, s (0 for a run that did not run).
   double wall_s = 0.0;
-  /// SHA-256 of trace.csv (empty: no trace).
+  /// The trace's fingerprint: SHA-256 over its samples (Trace::Fingerprint,
+  /// layout in bench/README.md), whether or not trace.csv was written; not
+  /// the hash of the CSV file (empty: no trace).
   std::optional<std::string> trace_sha256;
   /// Empty: the run produced none.
   std::optional<RunMetrics> metrics;
@@ -97,13 +114,15 @@ struct RunResult {
 
   /// JSON keys: case, controller, status, message, verdict, reasons,
   /// wall_s, trace_sha256 (null), metrics (null), input_error (only when
-  /// true); with details also violation, duration_s, simulated_s, trace,
-  /// events, faults, checks, notes, golden, expected_failures, bless (only
+  /// true); with details also violation, duration_s, simulated_s, trace
+  /// (null when not written), trace_mode, trace_not_written (null when
+  /// written), events, faults, checks, notes, golden, expected_failures, bless (only
   /// when set).
   nlohmann::json ToJson() const;
   /// Reads a record written by ToJson. Throws InputError "<source>: <JSON
-  /// pointer>: <what>" for a missing or unknown key, a wrong type or an
-  /// unknown status/verdict.
+  /// pointer>: <what>" for a missing or unknown key, a wrong type, an
+  /// unknown status/verdict/trace mode, or a trace that is both written and
+  /// not (or neither).
   static RunResult FromJson(const nlohmann::json& json, const std::string& source);
 };
 

@@ -1,6 +1,7 @@
 // The SHA-256 manifest of an output folder: every input the report used
 // (case files, goldens, URDF, ISO table) and every output of the run (suite
-// and per-run summaries, traces, plot files, junit.xml), written as
+// and per-run summaries, the traces that were written, plot files,
+// junit.xml), written as
 // OUT/manifest.sha256; its own SHA-256 is the report id. The report files
 // cannot list their own hash, so OUT/report.sha256 holds the hashes of
 // manifest.sha256, report.html and summary.md. `faultbench verify OUT`
@@ -37,11 +38,17 @@ struct VerifyResult {
   size_t files_checked = 0;
   /// One line per problem, each naming the file.
   std::vector<std::string> problems;
+  /// Runs whose trace.csv is absent by design ("<case>/<controller>: <why>",
+  /// from summary.json's trace_not_written, e.g. --trace failed and the run
+  /// passed): not problems, listed so that no one looks for them.
+  std::vector<std::string> traces_not_written;
 };
 
-/// Recomputes OUT/manifest.sha256 and OUT/report.sha256. A problem per
-/// missing file, changed size or hash, and for a malformed or missing
-/// manifest. Throws nothing for a mismatch.
+/// Recomputes OUT/manifest.sha256 and OUT/report.sha256 (the files that are
+/// there: a lean folder's manifest lists no trace its runs did not write).
+/// A problem per missing file, changed size or hash, and for a malformed or
+/// missing manifest; the traces not written by design from summary.json.
+/// Throws nothing for a mismatch.
 VerifyResult VerifyOutput(const std::filesystem::path& out);
 
 }  // namespace faultbench

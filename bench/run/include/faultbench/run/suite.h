@@ -71,7 +71,15 @@ struct SuiteOptions {
   double run_timeout_s = kDefaultRunTimeout_s;
   /// Cap of each run.log, bytes.
   std::size_t run_log_cap_bytes = kRunLogCapBytes;
+  /// Which runs write trace.csv (`--trace`): the checks, the golden
+  /// comparison (and bless) and plot.csv are computed from the samples in
+  /// memory whatever the mode; only the full-rate CSV depends on it.
+  TraceMode trace = TraceMode::kFailed;
 };
+
+/// Whether a run with `verdict` writes trace.csv under `mode`; empty when
+/// it does, else why not (recorded as the run's trace_not_written).
+std::string TraceNotWrittenReason(TraceMode mode, Verdict verdict);
 
 /// Folder of a run's files below the output folder: <case>/<controller>.
 std::filesystem::path RunFolder(const SuiteItem& item);
@@ -83,7 +91,9 @@ RunResult ResultOfRun(const RunRecord& record, const std::string& trace_sha256,
                       const std::string& trace_file, double control_dt_s);
 
 /// Runs every item, each in a fresh child process, `jobs` at a time, and
-/// writes OUT/<case>/<controller>/{trace.csv,plot.csv,summary.json,run.log}.
+/// writes OUT/<case>/<controller>/{plot.csv,summary.json,run.log} and, as
+/// `options.trace` says, trace.csv. The child judges the run from its
+/// samples in memory first, then writes the trace only if it is to be kept.
 /// Returns the run results (read back from the per-run summary.json) in item
 /// order. Each child publishes its simulated time through a shared anonymous
 /// mapping made before the fork (a plain store per tick, no syscall), dies
