@@ -41,7 +41,7 @@ TEST(Cli, DemoWritesTraceAndExitsZero) {
   const Result r = RunCli("demo --duration 2.5 --out " + out.string());
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(std::filesystem::exists(out / "trace.csv"));
-  EXPECT_NE(r.output.find("sha256"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("(fingerprint "), std::string::npos) << r.output;
   std::ifstream trace(out / "trace.csv");
   std::string header;
   std::getline(trace, header);
