@@ -5,6 +5,9 @@
 
 #include <cerrno>
 #include <cstring>
+#include <utility>
+
+#include "faultbench/common/error.h"
 
 namespace faultbench {
 
@@ -27,26 +30,43 @@ void WriteAll(int fd, const char* data, std::size_t size, const std::string& fil
 }
 
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
-  const std::string tmp = path.string() + ".tmp";
-  ::unlink(tmp.c_str());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw IoError(Errno(tmp + ": cannot create"));
-  try {
-    WriteAll(fd, text.data(), text.size(), tmp);
-    if (::fsync(fd) != 0) throw IoError(Errno(tmp + ": cannot write (fsync)"));
-  } catch (...) {
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    throw;
+  AtomicFileWriter out(path);
+  out.Write(text);
+  out.Commit();
+}
+
+AtomicFileWriter::AtomicFileWriter(std::filesystem::path path)
+    : path_(std::move(path)), tmp_(path_.string() + ".tmp") {
+  ::unlink(tmp_.c_str());
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw IoError(Errno(tmp_ + ": cannot create"));
+}
+
+AtomicFileWriter::~AtomicFileWriter() {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    ::unlink(tmp_.c_str());
   }
+}
+
+void AtomicFileWriter::Write(const char* data, std::size_t size) {
+  FB_CHECK(fd_ >= 0, tmp_ << ": written after Commit()");
+  WriteAll(fd_, data, size, tmp_);
+}
+
+void AtomicFileWriter::Commit() {
+  FB_CHECK(fd_ >= 0, tmp_ << ": committed twice");
+  if (::fsync(fd_) != 0) throw IoError(Errno(tmp_ + ": cannot write (fsync)"));
+  const int fd = fd_;
+  fd_ = -1;
   if (::close(fd) != 0) {
-    const std::string reason = Errno(tmp + ": cannot write (close)");
-    ::unlink(tmp.c_str());
+    const std::string reason = Errno(tmp_ + ": cannot write (close)");
+    ::unlink(tmp_.c_str());
     throw IoError(reason);
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string reason = Errno(tmp + ": cannot rename to " + path.string());
-    ::unlink(tmp.c_str());
+  if (::rename(tmp_.c_str(), path_.c_str()) != 0) {
+    const std::string reason = Errno(tmp_ + ": cannot rename to " + path_.string());
+    ::unlink(tmp_.c_str());
     throw IoError(reason);
   }
 }

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "faultbench/common/error.h"
+#include "faultbench/common/file_io.h"
 #include "faultbench/common/sha256.h"
 
 namespace faultbench {
@@ -85,17 +86,18 @@ std::string Trace::ToCsv() const {
 }
 
 void Trace::WriteCsv(const std::filesystem::path& path) const {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  // Streamed in pieces of 1000 rows (a 40 s trace is ~55 MB of text), every
+  // write checked; the file appears complete or not at all.
+  AtomicFileWriter out(path);
   std::string chunk = HeaderLine(columns_);
   constexpr size_t kRowsPerChunk = 1000;
-  for (size_t row = 0; out && num_columns() > 0 && row < num_rows(); row += kRowsPerChunk) {
+  for (size_t row = 0; num_columns() > 0 && row < num_rows(); row += kRowsPerChunk) {
     AppendRows(values_, num_columns(), row, std::min(num_rows(), row + kRowsPerChunk), &chunk);
-    out.write(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    out.Write(chunk);
     chunk.clear();
   }
-  if (!chunk.empty()) out.write(chunk.data(), static_cast<std::streamsize>(chunk.size()));
-  out.close();
-  if (!out) throw InputError(path.string() + ": cannot write the trace file");
+  if (!chunk.empty()) out.Write(chunk);
+  out.Commit();
 }
 
 std::string Trace::Fingerprint() const {

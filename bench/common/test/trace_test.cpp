@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "faultbench/common/error.h"
+#include "faultbench/common/file_io.h"
 #include "faultbench/common/sha256.h"
 #include "scratch_dir.h"
 
@@ -126,15 +127,22 @@ TEST(Trace, WriteCsvWritesToCsvInPieces) {
   EXPECT_EQ(text.str(), t.ToCsv());
 }
 
-TEST(Trace, WriteCsvNamesTheFileItCannotWrite) {
+TEST(Trace, WriteCsvNamesTheFileItCannotWriteAndTheSystemsReason) {
   Trace t({"x"});
   t.AppendRow()[0] = 1.0;
   try {
     t.WriteCsv("/nonexistent-folder/trace.csv");
     FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent-folder/trace.csv: cannot write the trace file");
+  } catch (const IoError& e) {
+    EXPECT_STREQ(e.what(), "/nonexistent-folder/trace.csv.tmp: cannot create: No such file or directory");
   }
+  // The rename onto a folder fails after every row was written: the
+  // temporary file is removed and the folder left as it was.
+  const testing::ScratchDir dir("trace_csv_fail");
+  std::filesystem::create_directories(dir / "trace.csv" / "inside");
+  EXPECT_THROW(t.WriteCsv(dir / "trace.csv"), IoError);
+  EXPECT_TRUE(std::filesystem::is_directory(dir / "trace.csv" / "inside"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "trace.csv.tmp"));
 }
 
 TEST(Trace, RejectsDuplicateColumns) {

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "faultbench/common/error.h"
+#include "faultbench/common/file_io.h"
 #include "faultbench/gate/golden.h"
 
 namespace faultbench {
@@ -195,11 +196,7 @@ std::string PlotFileText(const Trace& trace, const PlotFocus& focus) {
 }
 
 void WritePlotFile(const Trace& trace, const PlotFocus& focus, const std::filesystem::path& path) {
-  const std::string text = PlotFileText(trace, focus);
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out) throw InputError(path.string() + ": cannot write the plot file");
+  WriteFileAtomically(path, PlotFileText(trace, focus));
 }
 
 PlotData ReadPlotFile(const std::filesystem::path& path) {

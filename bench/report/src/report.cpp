@@ -17,6 +17,7 @@
 
 #include "faultbench/common/data_paths.h"
 #include "faultbench/common/error.h"
+#include "faultbench/common/file_io.h"
 #include "faultbench/common/sha256.h"
 #include "faultbench/gate/golden.h"
 #include "faultbench/gate/safety.h"
@@ -1209,13 +1210,7 @@ std::vector<ManifestEntry> BuildManifest(const std::filesystem::path& out, const
 }
 
 void WriteText(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out) throw InputError(tmp.string() + ": cannot write");
-  }
-  std::filesystem::rename(tmp, path);
+  WriteFileAtomically(path, text);
 }
 
 }  // namespace

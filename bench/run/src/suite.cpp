@@ -373,12 +373,14 @@ void RemoveEarlierResults(
     if (ec) throw IoError(file.string() + ": cannot remove the earlier run's file: " + ec.message());
   };
   for (const char* name : {"summary.json", "summary.json.tmp", "junit.xml", "junit.xml.tmp",
-                           "report.html", "summary.md", "report.pdf", "manifest.sha256"}) {
+                           "report.html", "report.html.tmp", "summary.md", "summary.md.tmp",
+                           "report.pdf", "manifest.sha256", "manifest.sha256.tmp"}) {
     remove(out / name);
   }
   for (const auto& [case_name, controller] : case_controllers) {
     const std::filesystem::path folder = out / case_name / controller;
-    for (const char* name : {"summary.json", "summary.json.tmp", "trace.csv", "plot.csv",
+    for (const char* name : {"summary.json", "summary.json.tmp", "trace.csv", "trace.csv.tmp",
+                             "plot.csv", "plot.csv.tmp",
                              "run.log"}) {
       remove(folder / name);
     }

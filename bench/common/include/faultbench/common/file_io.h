@@ -29,4 +29,26 @@ void WriteAll(int fd, const char* data, std::size_t size, const std::string& fil
 /// the file and the system's reason.
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& text);
 
+/// The streaming form of WriteFileAtomically, for files too large to hold as
+/// one string (trace.csv): Write() appends to `<path>.tmp`, every write
+/// checked; Commit() fsyncs, closes and renames it onto `path`. Destroyed
+/// without Commit() (an exception on the way), the temporary file is
+/// removed and `path` is left as it was. Throws IoError.
+class AtomicFileWriter {
+ public:
+  explicit AtomicFileWriter(std::filesystem::path path);
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+
+  void Write(const char* data, std::size_t size);
+  void Write(const std::string& text) { Write(text.data(), text.size()); }
+  void Commit();
+
+ private:
+  std::filesystem::path path_;
+  std::string tmp_;
+  int fd_ = -1;
+};
+
 }  // namespace faultbench

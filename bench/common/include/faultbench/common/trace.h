@@ -39,7 +39,8 @@ class Trace {
   /// (except NaN payloads and signs, which no text keeps).
   std::string ToCsv() const;
   /// Writes ToCsv() to `path`, in pieces (the whole text is never held in
-  /// memory). Throws InputError naming the file if it cannot be written.
+  /// memory), atomically (AtomicFileWriter: every write checked, no partial
+  /// file left). Throws IoError naming the file and the system's reason.
   void WriteCsv(const std::filesystem::path& path) const;
   /// The determinism fingerprint: lower-case hex SHA-256 of the bytes
   ///   "faultbench samples v1\n" + the column names joined by ',' + "\n"
