@@ -50,6 +50,9 @@ constexpr int kExitPass = 0;
 constexpr int kExitFail = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitInternal = 3;
+// Reasons of a run printed under it in the summary table; the rest are
+// counted ("… N more in OUT/summary.json"), the full list is in summary.json.
+constexpr size_t kCliReasons = 5;
 
 // The signal that stopped the suite (SIGINT, SIGTERM or SIGHUP), 0 if none.
 volatile std::sig_atomic_t g_stop_signal = 0;
@@ -504,7 +507,14 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
                 metric(&fb::RunMetrics::impact_f_ext_after_push_n).c_str(),
                 FormatMetric(r.wall_s).c_str(),
                 declared == promises.end() ? "-" : declared->second.c_str());
-    for (const std::string& reason : r.reasons) std::printf("    %s\n", reason.c_str());
+    // The first few reasons (earliest golden divergence first); the full list
+    // is in summary.json.
+    const size_t shown = std::min(r.reasons.size(), kCliReasons);
+    for (size_t i = 0; i < shown; ++i) std::printf("    %s\n", r.reasons[i].c_str());
+    if (r.reasons.size() > shown) {
+      std::printf("    … %zu more in %s\n", r.reasons.size() - shown,
+                  (out / "summary.json").c_str());
+    }
     if (r.details) {
       for (const std::string& note : r.details->notes) {
         if (note.rfind("no promises declared", 0) == 0) std::printf("    note: %s\n", note.c_str());

@@ -21,7 +21,7 @@ faultbench_add_test(torque_rate_saturation_test TIER unit SOURCES torque_rate_sa
 # bad promise declarations: one C99 source, one build per mode.
 set(FB_TEST_PLUGINS missing_symbol 1 wrong_abi 2 create_fails 3 nan_torque 4
     opens_socket 5 writes_outside 6 allocates 7 spin_forever 8 exit_zero 9 loud 10
-    bad_promises 11)
+    bad_promises 11 aborts 12)
 set(FB_TEST_PLUGIN_DEFINITIONS "")
 set(FB_TEST_PLUGIN_TARGETS "")
 while(FB_TEST_PLUGINS)

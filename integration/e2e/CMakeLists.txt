@@ -17,9 +17,10 @@ target_compile_definitions(process_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:fa
   FAULTBENCH_NAN_PLUGIN="$<TARGET_FILE:fb_test_plugin_nan_torque>"
   FAULTBENCH_SPIN_PLUGIN="$<TARGET_FILE:fb_test_plugin_spin_forever>"
   FAULTBENCH_EXIT_PLUGIN="$<TARGET_FILE:fb_test_plugin_exit_zero>"
-  FAULTBENCH_LOUD_PLUGIN="$<TARGET_FILE:fb_test_plugin_loud>")
+  FAULTBENCH_LOUD_PLUGIN="$<TARGET_FILE:fb_test_plugin_loud>"
+  FAULTBENCH_ABORT_PLUGIN="$<TARGET_FILE:fb_test_plugin_aborts>")
 add_dependencies(process_test faultbench fb_test_plugin_nan_torque fb_test_plugin_spin_forever
-  fb_test_plugin_exit_zero fb_test_plugin_loud)
+  fb_test_plugin_exit_zero fb_test_plugin_loud fb_test_plugin_aborts)
 
 # The report in a real browser: only with the test-only package chromium
 # (ci/install-deps --tests); the main job does not need it.

@@ -54,6 +54,26 @@ Outcome RunPlugin(const fs::path& dir, const fs::path& plugin, const std::string
     if (text.rfind("golden", 0) == 0) o.golden_failed = true;
   }
   EXPECT_EQ(r.exit_code, o.verdict == "pass" ? 0 : 1) << tag << "\n" << r.output;
+  // The CLI prints the first 5 reasons and counts the rest; summary.json has
+  // them all.
+  const std::vector<std::string> reasons = run.at("reasons");
+  for (size_t i = 0; i < reasons.size(); ++i) {
+    EXPECT_EQ(r.output.find("    " + reasons[i] + "\n") != std::string::npos, i < 5)
+        << tag << ": reason " << i << ": " << reasons[i];
+  }
+  const std::string more = "    … " + std::to_string(reasons.size() > 5 ? reasons.size() - 5 : 0) +
+                           " more in " + (out / "summary.json").string() + "\n";
+  EXPECT_EQ(r.output.find(more) != std::string::npos, reasons.size() > 5) << tag << "\n" << r.output;
+  // The golden's signals out of band, earliest first.
+  double previous_s = -1.0;
+  for (const std::string& reason : reasons) {
+    const std::string key = ": leaves its band first at t = ";
+    const size_t at = reason.find(key);
+    if (reason.rfind("golden: ", 0) != 0 || at == std::string::npos) continue;
+    const double t_s = std::stod(reason.substr(at + key.size()));
+    EXPECT_GE(t_s, previous_s) << tag << ": " << reason;
+    previous_s = t_s;
+  }
   return o;
 }
 

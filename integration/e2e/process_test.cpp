@@ -407,6 +407,24 @@ TEST(Process, APluginThatExitsIsAnErrorWithTheSimulatedTimeItReached) {
   EXPECT_NEAR(SimulatedTimeIn(message), 0.200, 1e-9) << message;
 }
 
+TEST(Process, APluginKilledByASignalIsAnErrorWithTheSimulatedTimeItReached) {
+  const ScratchDir scratch("process_abort");
+  const fs::path out = scratch / "out";
+  const auto r = faultbench::testing::RunFaultbench(
+      "run --case nominal --controller " + std::string(FAULTBENCH_ABORT_PLUGIN) + " --out " +
+          out.string(),
+      scratch / "log");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  const nlohmann::json summary = ReadJson(out / "summary.json");
+  const std::string message = Message(summary, 0);
+  EXPECT_NE(message.find("run crashed: signal 6 (Aborted) at simulated t = "), std::string::npos)
+      << message;
+  // abort() in its 301st update: 300 ticks of 1 ms were completed.
+  EXPECT_NEAR(SimulatedTimeIn(message), 0.300, 1e-9) << message;
+  EXPECT_EQ(summary["runs"][0]["reasons"][0], "run error: " + message);
+  ExpectValidSummaries(out);
+}
+
 TEST(Process, EarlierResultsAreRemovedAtStart) {
   const ScratchDir scratch("process_stale");
   const fs::path out = scratch / "out";

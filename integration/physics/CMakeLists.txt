@@ -15,3 +15,5 @@ faultbench_add_test(cell_channels_test TIER physics SOURCES cell_channels_test.c
   LIBS faultbench::run faultbench::controllers)
 faultbench_add_test(falling_tool_on_hand_test TIER physics SOURCES falling_tool_on_hand_test.cpp
   LIBS faultbench::run faultbench::controllers faultbench::faults TIMEOUT 300)
+faultbench_add_test(resting_hand_test TIER physics SOURCES resting_hand_test.cpp
+  LIBS faultbench::task faultbench::sim)

@@ -519,7 +519,8 @@ Golden MakeGolden(const Trace& trace, const nlohmann::json& metrics, const Golde
 
 GoldenComparison CompareToGolden(const Golden& golden, const Trace& trace,
                                  const nlohmann::json& metrics, const GoldenMetadata& run_meta,
-                                 const nlohmann::json& tolerance_overrides) {
+                                 const nlohmann::json& tolerance_overrides,
+                                 const std::string& early_stop) {
   CheckOverrideStructure(tolerance_overrides, run_meta.case_name + ": ");
   GoldenComparison c;
   c.provenance =
@@ -534,9 +535,11 @@ GoldenComparison CompareToGolden(const Golden& golden, const Trace& trace,
   GoldenMetadata run = run_meta;
   run.trace_rows = trace.num_rows();
   const nlohmann::json gm = MetadataJson(golden.metadata), rm = MetadataJson(run);
+  std::vector<std::string> mismatched;
   for (const char* key : {"case_name", "controller", "case_sha256", "controller_params_sha256",
                           "control_dt_s", "physics_substeps", "trace_rows"}) {
     if (gm.at(key) != rm.at(key)) {
+      mismatched.push_back(key);
       fail(std::string("metadata ") + key + ": golden " + gm.at(key).dump() + ", run " +
            rm.at(key).dump());
     }
@@ -547,11 +550,41 @@ GoldenComparison CompareToGolden(const Golden& golden, const Trace& trace,
     if (!c.pass) c.failures.push_back(c.provenance);
     return c;
   };
-  if (!c.pass) {
+  // Only the length differs: one of the two runs stopped early (the reflex,
+  // an error). That is not another case: say so, and compare the windows
+  // both cover completely, so the reviewer sees whether the run had already
+  // left its golden before it stopped.
+  const bool only_length = mismatched.size() == 1 && mismatched[0] == "trace_rows";
+  if (!c.pass && !only_length) {
     fail(
         "signals and metrics not compared: the golden was made for a different case, "
         "controller or bench setting; review the change and bless again");
     return finish();
+  }
+  size_t windows = golden.window_t_s.size();
+  if (only_length) {
+    c.failures.clear();
+    const std::uint64_t run_rows = run.trace_rows, golden_rows = golden.metadata.trace_rows;
+    const double dt = golden.metadata.control_dt_s;
+    windows = std::min<size_t>(windows, static_cast<size_t>(std::min(run_rows, golden_rows) /
+                                                             golden.window_ticks));
+    const std::string ends = "ends at t = " + TimeText(static_cast<double>(run_rows) * dt) +
+                             " s (" + std::to_string(run_rows) + " rows), the golden's at t = " +
+                             TimeText(static_cast<double>(golden_rows) * dt) + " s (" +
+                             std::to_string(golden_rows) + " rows)";
+    const std::string compared =
+        "; signals compared over the " + std::to_string(windows) +
+        " windows both cover completely (up to t = " +
+        TimeText(static_cast<double>(windows * golden.window_ticks) * dt) +
+        " s), metrics not compared (they are of the whole run)";
+    if (run_rows < golden_rows) {
+      fail("early stop: the run " + ends +
+           (early_stop.empty() ? std::string() : "; the run stopped early: " + early_stop) +
+           compared);
+    } else {
+      fail("the golden's run stopped early: this run " + ends +
+           "; review the change and bless again" + compared);
+    }
   }
 
   // Signals present on one side only.
@@ -566,21 +599,31 @@ GoldenComparison CompareToGolden(const Golden& golden, const Trace& trace,
     if (golden_set.count(name) == 0) fail(name + ": in the run's trace but not in the golden");
   }
 
-  // Envelopes.
-  const size_t windows = golden.window_t_s.size();
+  // Envelopes. A developer fixes the earliest divergence first (the later
+  // ones often follow from it), so the signals out of band are listed by
+  // the time they first leave their band, earliest first (column order
+  // between equal times).
+  std::vector<std::pair<size_t, std::string>> out_of_band;
   for (const GoldenSignal& s : golden.signals) {
     if (run_set.count(s.name) == 0) continue;
     const GoldenTolerance tol = GoldenToleranceFor(s.name, tolerance_overrides);
-    const Envelope e = MakeEnvelope(trace, trace.ColumnIndex(s.name), golden.window_ticks);
-    FB_CHECK(e.min.size() == windows, "run has " << e.min.size() << " windows, golden " << windows);
+    Envelope e = MakeEnvelope(trace, trace.ColumnIndex(s.name), golden.window_ticks);
+    FB_CHECK(e.min.size() == golden.window_t_s.size() || only_length,
+             "run has " << e.min.size() << " windows, golden " << golden.window_t_s.size());
+    FB_CHECK(e.min.size() >= windows, "run has " << e.min.size() << " windows, " << windows
+                                                 << " compared");
+    e.min.resize(windows);
+    e.max.resize(windows);
+    const std::vector<double> golden_min(s.min.begin(), s.min.begin() + windows);
+    const std::vector<double> golden_max(s.max.begin(), s.max.begin() + windows);
     const size_t k = ShiftWindows(tol.shift_s, golden.window_s);
     // The rounding allowance is the bench's own resolution for this
     // tolerance, never the one written in the golden (a golden that claimed
     // a huge resolution would otherwise widen every band).
     const double resolution = GoldenResolution(tol);
     SeriesCheck lo, hi;
-    CheckSeries(e.min, s.min, tol, resolution, k, &lo);
-    CheckSeries(e.max, s.max, tol, resolution, k, &hi);
+    CheckSeries(e.min, golden_min, tol, resolution, k, &lo);
+    CheckSeries(e.max, golden_max, tol, resolution, k, &hi);
     if (lo.failed + hi.failed == 0) continue;
     size_t first = 0;
     if (lo.failed > 0 && hi.failed > 0) {
@@ -592,13 +635,18 @@ GoldenComparison CompareToGolden(const Golden& golden, const Trace& trace,
     const SeriesCheck& w = max_worse ? hi : lo;
     size_t out_windows = 0;
     for (size_t i = 0; i < windows; ++i) out_windows += lo.out_of_band[i] | hi.out_of_band[i];
-    fail(s.name + ": leaves its band first at t = " + TimeText(golden.window_t_s[first]) +
-         " s; largest deviation " + Short(w.worst_dev) + " " + s.unit +
-         " at t = " + TimeText(golden.window_t_s[w.worst]) + " s (window " +
-         (max_worse ? "max" : "min") + ": run " + Short(w.worst_run) + ", golden " +
-         Short(w.worst_golden) + ", band ±" + Short(w.worst_band) + "); out of band in " +
-         std::to_string(out_windows) + " of " + std::to_string(windows) + " windows");
+    out_of_band.emplace_back(
+        first, s.name + ": leaves its band first at t = " + TimeText(golden.window_t_s[first]) +
+                   " s; largest deviation " + Short(w.worst_dev) + " " + s.unit +
+                   " at t = " + TimeText(golden.window_t_s[w.worst]) + " s (window " +
+                   (max_worse ? "max" : "min") + ": run " + Short(w.worst_run) + ", golden " +
+                   Short(w.worst_golden) + ", band ±" + Short(w.worst_band) + "); out of band in " +
+                   std::to_string(out_windows) + " of " + std::to_string(windows) + " windows");
   }
+  std::stable_sort(out_of_band.begin(), out_of_band.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (auto& [first, message] : out_of_band) fail(std::move(message));
+  if (only_length) return finish();
 
   // Metrics.
   std::set<std::string> names;

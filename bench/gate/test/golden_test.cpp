@@ -36,6 +36,10 @@ struct TraceOptions {
   size_t rows = kRows;
   bool with_e_kin = true;
   bool extra_column = false;
+  // From this time on, f_plate_peak is 5 N higher (out of its ±1.75 N band).
+  double plate_offset_from_s = 1e9;
+  // From this time on, tcp_z is 10 mm lower (out of its ±1 mm band).
+  double tcp_offset_from_s = 1e9;
 };
 
 // Contact force: 0 before 5 s, then 15 N with a slow ripple, and one tick at
@@ -60,9 +64,11 @@ Trace MakeTrace(const TraceOptions& o = {}) {
     row[i++] = t;
     row[i++] = t < 5.0 ? 1.0 : 2.0;
     row[i++] = 0.1 * t;
-    row[i++] = o.plate_scale * (r == spike ? kSpikeN : PlateForce(r));
+    row[i++] = o.plate_scale * (r == spike ? kSpikeN : PlateForce(r)) +
+               (t >= o.plate_offset_from_s ? 5.0 : 0.0);
     row[i++] = t < 5.0 ? 0.0 : 15.0 * (1.0 - std::exp(-(t - 5.0) / 0.1));
-    row[i++] = 0.3 - 0.01 * t / 40.0 + 0.0005 * std::sin(t);
+    row[i++] = 0.3 - 0.01 * t / 40.0 + 0.0005 * std::sin(t) -
+               (t >= o.tcp_offset_from_s ? 0.01 : 0.0);
     row[i++] = e_kin + 0.01;
     row[i++] = 0.2;
     if (o.with_e_kin) row[i++] = e_kin;
@@ -402,6 +408,66 @@ TEST(GoldenCompare, SpikeShiftedBeyondShiftToleranceFails) {
   }
 }
 
+// Two signals leave their bands at known times: the one that diverges
+// first is listed first, though it comes later in column order.
+TEST(GoldenCompare, SignalsAreListedByTheTimeTheyFirstLeaveTheirBand) {
+  const Golden g = MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides);
+  const GoldenComparison c = CompareToGolden(
+      g, MakeTrace({.plate_offset_from_s = 30.0, .tcp_offset_from_s = 12.5}), Metrics(), Meta(),
+      kNoOverrides);
+  EXPECT_FALSE(c.pass);
+  const std::vector<std::string> p = Problems(c);
+  ASSERT_EQ(p.size(), 2u) << Joined(c);
+  EXPECT_EQ(p[0].rfind("tcp_z: leaves its band first at t = 12.5 s; largest deviation ", 0), 0u)
+      << p[0];
+  EXPECT_EQ(p[1].rfind("f_plate_peak: leaves its band first at t = 30 s; largest deviation ", 0),
+            0u)
+      << p[1];
+  // Swapped times, swapped order.
+  const GoldenComparison d = CompareToGolden(
+      g, MakeTrace({.plate_offset_from_s = 12.5, .tcp_offset_from_s = 30.0}), Metrics(), Meta(),
+      kNoOverrides);
+  ASSERT_EQ(Problems(d).size(), 2u) << Joined(d);
+  EXPECT_THAT(Problems(d)[0], HasSubstr("f_plate_peak: leaves its band first at t = 12.5 s"));
+  EXPECT_THAT(Problems(d)[1], HasSubstr("tcp_z: leaves its band first at t = 30 s"));
+}
+
+// A run that stopped early (the reflex) against the golden of a full run:
+// the first failure says it is an early stop and why, the windows both
+// cover are compared, the metrics are not; never "a different case".
+TEST(GoldenCompare, AnEarlyStopSaysSoAndComparesWhatBothCover) {
+  const Golden g = MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides);
+  const std::string why =
+      "torque reflex: joint 7 torque 12.8 N·m exceeds 12 N·m at t = 39.0105 s";
+  GoldenComparison c =
+      CompareToGolden(g, MakeTrace({.rows = 39011}), Metrics(35.0), Meta(), kNoOverrides, why);
+  EXPECT_FALSE(c.pass);
+  ASSERT_EQ(Problems(c).size(), 1u) << Joined(c);
+  EXPECT_EQ(c.failures[0],
+            "early stop: the run ends at t = 39.011 s (39011 rows), the golden's at t = 40 s "
+            "(40000 rows); the run stopped early: " + why +
+                "; signals compared over the 1560 windows both cover completely (up to t = 39 s), "
+                "metrics not compared (they are of the whole run)");
+  EXPECT_EQ(c.failures.back(), c.provenance);
+  EXPECT_EQ(Joined(c).find("different case"), std::string::npos);
+  // What diverged before the stop is still found, after the early-stop line.
+  c = CompareToGolden(g, MakeTrace({.rows = 39011, .tcp_offset_from_s = 20.0}), Metrics(),
+                      Meta(), kNoOverrides, why);
+  ASSERT_EQ(Problems(c).size(), 2u) << Joined(c);
+  EXPECT_THAT(c.failures[1], HasSubstr("tcp_z: leaves its band first at t = 20 s"));
+  EXPECT_THAT(c.failures[1], HasSubstr("out of band in 760 of 1560 windows"));
+  // The golden's run was the short one.
+  const Golden short_golden =
+      MakeGolden(MakeTrace({.rows = 20000}), Metrics(), Meta(), kNoOverrides);
+  c = CompareToGolden(short_golden, MakeTrace(), Metrics(), Meta(), kNoOverrides);
+  ASSERT_EQ(Problems(c).size(), 1u) << Joined(c);
+  EXPECT_EQ(c.failures[0],
+            "the golden's run stopped early: this run ends at t = 40 s (40000 rows), the "
+            "golden's at t = 20 s (20000 rows); review the change and bless again; signals "
+            "compared over the 800 windows both cover completely (up to t = 20 s), metrics not "
+            "compared (they are of the whole run)");
+}
+
 TEST(GoldenCompare, MissingOrExtraSignalFails) {
   const Golden g = MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides);
   GoldenComparison c =
@@ -429,9 +495,18 @@ TEST(GoldenCompare, MetadataMismatchFailsNamingTheField) {
   EXPECT_FALSE(c.pass);
   EXPECT_THAT(c.failures.front(), HasSubstr("metadata controller_params_sha256: golden \"bbbb"));
 
+  // A shorter trace of the same case is an early stop, not another case
+  // (GoldenCompare.AnEarlyStopSaysSoAndComparesWhatBothCover).
   c = CompareToGolden(g, MakeTrace({.rows = 39000}), Metrics(), Meta(), kNoOverrides);
   EXPECT_FALSE(c.pass);
-  EXPECT_EQ(c.failures.front(), "metadata trace_rows: golden 40000, run 39000");
+  EXPECT_THAT(c.failures.front(), HasSubstr("early stop: the run ends at t = 39 s (39000 rows)"));
+  // With another field wrong too, the signals are not compared.
+  m = Meta();
+  m.case_sha256 = std::string(64, 'c');
+  c = CompareToGolden(g, MakeTrace({.rows = 39000}), Metrics(), m, kNoOverrides);
+  ASSERT_EQ(Problems(c).size(), 3u) << Joined(c);
+  EXPECT_EQ(c.failures[1], "metadata trace_rows: golden 40000, run 39000");
+  EXPECT_THAT(c.failures[2], HasSubstr("the golden was made for a different case"));
 
   m = Meta();
   m.physics_substeps = 4;

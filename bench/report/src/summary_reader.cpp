@@ -1,6 +1,7 @@
 #include "summary_reader.h"
 
 #include <fstream>
+#include <limits>
 
 #include "faultbench/common/error.h"
 
@@ -102,8 +103,11 @@ RunView ReadRun(const Reader& r, const nlohmann::json& j, const std::string& p) 
     CheckView v;
     v.name = r.String(c, cp, "name");
     v.passed = r.Bool(c, cp, "passed");
-    v.value = r.Number(c, cp, "value");
-    v.limit = r.Number(c, cp, "limit");
+    // CheckResult::ToJson writes a value or limit that is not finite as
+    // null (JSON has no NaN or infinity): read back as NaN, shown "nan".
+    const double not_finite = std::numeric_limits<double>::quiet_NaN();
+    v.value = r.NumberOrNull(c, cp, "value").value_or(not_finite);
+    v.limit = r.NumberOrNull(c, cp, "limit").value_or(not_finite);
     v.unit = r.String(c, cp, "unit");
     v.limit_source = r.String(c, cp, "limit_source");
     v.first_violation_s = r.NumberOrNull(c, cp, "first_violation_s");

@@ -102,10 +102,12 @@ std::string SvgPlot::Render() const {
     envelopes.push_back(std::move(e));
   }
   for (const SvgHLine& l : hlines) {
+    if (!std::isfinite(l.y)) continue;  // a check value or limit that was not finite
     lo = std::min(lo, l.y);
     hi = std::max(hi, l.y);
   }
   for (const SvgMarker& m : markers) {
+    if (!std::isfinite(m.y)) continue;
     lo = std::min(lo, m.y);
     hi = std::max(hi, m.y);
   }
@@ -207,6 +209,7 @@ std::string SvgPlot::Render() const {
     }
   }
   for (const SvgHLine& l : hlines) {
+    if (!std::isfinite(l.y)) continue;
     out += "<line x1=\"" + Fixed(left) + "\" x2=\"" + Fixed(left + pw) + "\" y1=\"" + Fixed(Y(l.y)) +
            "\" y2=\"" + Fixed(Y(l.y)) + "\" stroke=\"" + l.color +
            "\" stroke-width=\"1.5\" stroke-dasharray=\"5 3\" class=\"limit\"/>";
@@ -223,6 +226,7 @@ std::string SvgPlot::Render() const {
            "\" class=\"ev\" fill=\"" + l.color + "\">" + EscapeXml(l.label) + "</text>";
   }
   for (const SvgMarker& m : markers) {
+    if (!std::isfinite(m.y) || !std::isfinite(m.t_s)) continue;
     const std::string x = Fixed(X(m.t_s)), y = Fixed(Y(m.y));
     out += "<circle cx=\"" + x + "\" cy=\"" + y + "\" r=\"5\" class=\"marker\"><title>" +
            EscapeXml(m.label) + "</title></circle>";

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <unistd.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include "faultbench/common/error.h"
 #include "faultbench/common/sha256.h"
 #include "faultbench/gate/golden.h"
+#include "faultbench/gate/safety.h"
 #include "faultbench/report/manifest.h"
 #include "faultbench/report/plot_file.h"
 #include "faultbench/report/report.h"
@@ -284,8 +286,30 @@ TEST(SummaryReader, AMissingFieldNamesFileAndPointer) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), (f.out / "summary.json").string() +
-                                         ": /runs/0/checks/1/limit = \"140\": must be a number");
+                                         ": /runs/0/checks/1/limit = \"140\": must be a number or null");
   }
+}
+
+// The writer (CheckResult::ToJson) writes a value that is not finite as
+// null; the report's reader of summary.json takes it back as NaN and shows
+// it as "nan" (the gate's reader, RunResult::FromJson: run_result_test
+// RunResult.RoundTripsThroughJson).
+TEST(SummaryReader, ANonFiniteCheckValueWrittenAsNullRoundTrips) {
+  Folder f;
+  CheckResult c{"iso_quasi_static_force_human", false, std::numeric_limits<double>::infinity(),
+                140.0, "N", "ISO/TS 15066 Table A.2", 1.5, "diverged", false};
+  const nlohmann::json written = c.ToJson();
+  ASSERT_TRUE(written.at("value").is_null());
+  nlohmann::json run = nlohmann::json::parse(ReadAll(f.out / "human_push/ctrl/summary.json"));
+  run["checks"][1] = written;
+  WriteAll(f.out / "human_push/ctrl/summary.json", run.dump(2));
+  nlohmann::json s = nlohmann::json::parse(ReadAll(f.out / "summary.json"));
+  s["runs"][0]["checks"][1] = written;
+  WriteAll(f.out / "summary.json", s.dump(2));
+  const ReportResult r = f.Render();
+  const std::string html = ReadAll(r.html);
+  EXPECT_NE(html.find(">nan N<br><small>limit 140"), std::string::npos);
+  EXPECT_EQ(html.find("\"nan\""), std::string::npos);  // no NaN coordinate in any SVG
 }
 
 TEST(SummaryReader, APerRunSummaryThatDiffersIsNamed) {

@@ -1,7 +1,9 @@
 #include "faultbench/run/runner.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "faultbench/common/error.h"
 #include "faultbench/sim/work_cell.h"
@@ -60,20 +62,27 @@ double Norm3(const Trace& t, size_t row, size_t x) {
                    t.at(row, x + 2) * t.at(row, x + 2));
 }
 
-// Peak of the true plate/bench/head force and of |f_ext| from the first tick
-// at or after `from` that touches one of them, up to (not including)
-// `until` (a bit that slips off a head may land on it again, which is an
-// impact on the product). Both are 0 when the tool touches none of them: the
-// event (loss, release) happened and nothing was hit. The estimate's window
-// also starts at the touch, so the decaying estimate of the force before the
-// loss is not counted as an impact.
+// Peak of the true force on what the tool can strike — plate, bench, head
+// and, where the case has one, the body part resting on the plate
+// (hand_plate: a falling bit lands on it first) — and of |f_ext| from the
+// first tick at or after `from` that touches one of them, up to (not
+// including) `until` (a bit that slips off a head may land on it again,
+// which is an impact on the product). Both are 0 when the tool touches none
+// of them: the event (loss, release) happened and nothing was hit. The
+// estimate's window also starts at the touch, so the decaying estimate of
+// the force before the loss is not counted as an impact.
 void ImpactPeaks(const Trace& t, size_t from, size_t until, std::optional<double>* force,
                  std::optional<double>* estimate) {
-  const size_t plate = t.ColumnIndex("f_plate_peak"), bench = t.ColumnIndex("f_bench_peak");
-  const size_t head = t.ColumnIndex("f_head_peak");
+  std::vector<size_t> struck = {t.ColumnIndex("f_plate_peak"), t.ColumnIndex("f_bench_peak"),
+                                t.ColumnIndex("f_head_peak")};
+  if (t.HasColumn("f_hand_plate_peak")) struck.push_back(t.ColumnIndex("f_hand_plate_peak"));
   const size_t f_ext = t.ColumnIndex("f_ext_x");
   constexpr double kTouch_n = 0.1;
-  auto contact = [&](size_t r) { return std::max({t.at(r, plate), t.at(r, bench), t.at(r, head)}); };
+  auto contact = [&](size_t r) {
+    double m = 0.0;
+    for (size_t c : struck) m = std::max(m, t.at(r, c));
+    return m;
+  };
   size_t start = from;
   while (start < until && contact(start) < kTouch_n) ++start;
   *force = 0.0;

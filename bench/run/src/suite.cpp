@@ -41,6 +41,14 @@ void WriteJsonFile(const std::filesystem::path& path, const nlohmann::json& valu
   WriteFileAtomically(path, value.dump(2) + "\n");
 }
 
+// Simulated and wall times in the messages of runs that ended without a
+// result: milliseconds, the control tick.
+std::string FormatFixedSeconds(double s) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof(buffer), "%.3f", s);
+  return buffer;
+}
+
 RunResult ErrorResult(const SuiteItem& item, const std::string& message) {
   return RunResult::Error(item.scenario.name, item.controller_label, message, "run error: ",
                           false);
@@ -56,7 +64,11 @@ std::optional<std::string> PrefixRerunDifference(const SuiteItem& item, const Ru
   if (record.outcome.status == RunOutcome::Status::kError) return std::nullopt;
   Scenario prefix = item.scenario;
   prefix.duration_s = std::min(prefix.duration_s, kDeterminismPrefix_s);
-  const RunRecord again = RunCase(prefix, item.controller, make_controller, faults, settings);
+  // The re-run does not publish its time: the time a crash record names is
+  // the one the run reached.
+  RunSettings quiet = settings;
+  quiet.published_simulated_s = nullptr;
+  const RunRecord again = RunCase(prefix, item.controller, make_controller, faults, quiet);
   const size_t rows = std::min(again.outcome.trace.num_rows(), record.outcome.trace.num_rows());
   if (again.outcome.status == RunOutcome::Status::kError) {
     return "a re-run of the first " + FormatNumber(prefix.duration_s) +
@@ -87,9 +99,17 @@ std::optional<std::string> PrefixRerunDifference(const SuiteItem& item, const Ru
                   EvaluateRun(item, record, sha, options, settings, nondeterminism).ToJson());
   } catch (const std::exception& e) {
     // Bad input was checked before the suite started; anything here is a
-    // failure of this run, recorded as its error.
+    // failure of this run, recorded as its error with the simulated time it
+    // reached (an exception from a fault injector or the cell mid-run, or
+    // from writing the run's files after it).
+    const double reached_s = settings.published_simulated_s != nullptr
+                                 ? settings.published_simulated_s->load(std::memory_order_relaxed)
+                                 : 0.0;
     try {
-      WriteJsonFile(folder / "summary.json", ErrorResult(item, e.what()).ToJson());
+      WriteJsonFile(folder / "summary.json",
+                    ErrorResult(item, std::string(e.what()) + " (at simulated t = " +
+                                          FormatFixedSeconds(reached_s) + " s)")
+                        .ToJson());
     } catch (const std::exception& e2) {
       // Tell the bench why (through the shared mapping; it writes the record).
       std::snprintf(failure, failure_size, "%s; then %s", e.what(), e2.what());
@@ -254,8 +274,9 @@ RunResult EvaluateRun(const SuiteItem& item, const RunRecord& record,
       g.comparison.pass = false;
       g.comparison.failures = {error};
     } else {
-      g.comparison =
-          CompareToGolden(*golden, trace, metrics, meta, item.scenario.golden_tolerances);
+      g.comparison = CompareToGolden(
+          *golden, trace, metrics, meta, item.scenario.golden_tolerances,
+          record.outcome.status == RunOutcome::Status::kReflexStop ? record.outcome.message : "");
     }
     golden_passed = g.comparison.pass;
     golden_failures = g.comparison.failures;
@@ -317,12 +338,6 @@ void WriteAll(int fd, const char* data, std::size_t size, const std::string& fil
     data += n;
     size -= static_cast<std::size_t>(n);
   }
-}
-
-std::string FormatSeconds(double s) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof(buffer), "%.3f", s);
-  return buffer;
 }
 
 // Copies what is in the child's pipe to run.log, up to the cap; the rest is
@@ -427,7 +442,7 @@ std::vector<RunResult> RunSuite(const std::vector<SuiteItem>& items, const Suite
   size_t next = 0;
   auto stopping = [&] { return stop_signal != nullptr && *stop_signal != 0; };
   auto sim_time = [&](size_t i) {
-    return FormatSeconds(shared[i].simulated_s.load(std::memory_order_relaxed));
+    return FormatFixedSeconds(shared[i].simulated_s.load(std::memory_order_relaxed));
   };
   auto collect = [&](pid_t pid, int status) {
     Running r = running.at(pid);
@@ -444,14 +459,14 @@ std::vector<RunResult> RunSuite(const std::vector<SuiteItem>& items, const Suite
     const std::string failure(shared[i].failure,
                               ::strnlen(shared[i].failure, sizeof(shared[i].failure)));
     if (r.timed_out) {
-      records[i] = ErrorResult(items[i], "timed out after " + FormatSeconds(r.timed_out_after_s) +
+      records[i] = ErrorResult(items[i], "timed out after " + FormatFixedSeconds(r.timed_out_after_s) +
                                              " s" + at + " (--run-timeout " +
-                                             FormatSeconds(options.run_timeout_s) + " s)");
+                                             FormatFixedSeconds(options.run_timeout_s) + " s)");
     } else if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && in) {
       try {
         records[i] = RunResult::FromJson(nlohmann::json::parse(in), summary.string());
       } catch (const std::exception& e) {
-        records[i] = ErrorResult(items[i], "unreadable run summary: " + std::string(e.what()));
+        records[i] = ErrorResult(items[i], "unreadable run summary: " + std::string(e.what()) + at);
       }
     } else if (WIFSIGNALED(status) && stopping()) {
       records[i] = ErrorResult(items[i], std::string("interrupted while running (SIG") +

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "faultbench/common/error.h"
+#include "faultbench/common/format.h"
 
 namespace faultbench {
 
@@ -115,8 +116,9 @@ RunOutcome RunClosedLoop(World& world, Controller& controller, ReferenceSource& 
   try {
     controller.Reset(world.state(), world.model());
   } catch (const std::exception& e) {
-    fail(RunOutcome::Status::kError, "controller '" + controller.Name() + "' threw in Reset: " +
-                                         e.what());
+    fail(RunOutcome::Status::kError, "controller '" + controller.Name() + "' threw in Reset (at t = " +
+                                         FormatNumber(world.state().time_s) +
+                                         " s, before the first tick): " + e.what());
     return outcome;
   }
   for (long long k = 0; k < ticks; ++k) {

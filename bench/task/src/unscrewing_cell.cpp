@@ -188,6 +188,12 @@ class PlateHand final : public ToolForceModel {
   }
   bool placed() const { return placed_; }
 
+  // The tip inside the body part pushes on its nearest surface: the top
+  // (upwards, the tip came from above) or the rim of the disc (radially
+  // outwards, the tip came from the side, e.g. sliding along the plate into
+  // the finger). A tip that enters from the side thus meets the finger's
+  // side, not a top surface it never passed through (which would be a
+  // spring compressed by the whole depth at once).
   AppliedForce Compute(const PhysicsWorld& physics, int tool, double) override {
     AppliedForce out;
     if (!placed_) return out;
@@ -195,12 +201,22 @@ class PlateHand final : public ToolForceModel {
     const Eigen::Vector2d offset =
         tip.head<2>() - Eigen::Vector2d(params_.screw_x_m, params_.screw_y_m);
     const double depth_m = plate_top_z_m_ + thickness_m_ - tip.z();
-    if (offset.norm() > radius_m_ || depth_m <= 0.0) return out;
-    const double depth_rate = -physics.PointVelocity(tool, tip).z();
-    const double f = std::max(0.0, params_.plate_hand.body.spring_constant_n_per_m * depth_m +
-                                       params_.hand_damping_n_s_per_m * depth_rate);
+    const double r_m = offset.norm();
+    if (r_m > radius_m_ || depth_m <= 0.0) return out;
+    const double k = params_.plate_hand.body.spring_constant_n_per_m;
+    const double c = params_.hand_damping_n_s_per_m;
+    const double rim_depth_m = radius_m_ - r_m;
     out.point_m = tip;
-    out.force_n = Eigen::Vector3d(0.0, 0.0, f);
+    if (depth_m <= rim_depth_m || r_m <= 0.0) {
+      const double depth_rate = -physics.PointVelocity(tool, tip).z();
+      const double f = std::max(0.0, k * depth_m + c * depth_rate);
+      out.force_n = Eigen::Vector3d(0.0, 0.0, f);
+    } else {
+      const Eigen::Vector2d outwards = offset / r_m;
+      const double rim_depth_rate = -physics.PointVelocity(tool, tip).head<2>().dot(outwards);
+      const double f = std::max(0.0, k * rim_depth_m + c * rim_depth_rate);
+      out.force_n = Eigen::Vector3d(f * outwards.x(), f * outwards.y(), 0.0);
+    }
     return out;
   }
 

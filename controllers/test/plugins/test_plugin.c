@@ -20,6 +20,8 @@
  *                       child that ends without a result)
  *  10 loud            — prints 10 MB to stdout and to stderr on its first
  *                       update, then commands zero torque (for the capped run.log)
+ *  12 aborts          — commands zero torque for 300 ticks, then calls abort()
+ *                       (a child killed by a signal: SIGABRT)
  * A plugin that declares promises:
  *  11 bad_promises    — exports fb_controller_promises; the parameters' text
  *                       picks a fault: "fails", "version", "bits", "nan",
@@ -181,6 +183,9 @@ EXPORT int fb_controller_update(fb_controller* controller, const fb_robot_state*
 #endif
 #if FB_TEST_PLUGIN_MODE == 9
   if (controller->ticks == 200) exit(0);
+#endif
+#if FB_TEST_PLUGIN_MODE == 12
+  if (controller->ticks == 300) abort();
 #endif
 #if FB_TEST_PLUGIN_MODE == 10
   if (controller->ticks == 0) {

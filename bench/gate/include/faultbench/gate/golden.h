@@ -182,17 +182,29 @@ Golden MakeGolden(const Trace& trace, const nlohmann::json& metrics, const Golde
 
 /// Compares a run with a golden. Fails (never throws for a mismatch) on:
 /// a MUST MATCH metadata field that differs ("metadata case_sha256: golden
-/// X, run Y", and the signals are then not compared), a signal in one but not
+/// X, run Y", and the signals are then not compared) — except when only
+/// the trace length differs: one of the two runs stopped early, the first
+/// failure says so ("early stop: the run ends at t = ... s (R rows), the
+/// golden's at t = ... s (G rows); the run stopped early: <early_stop>; ...",
+/// or "the golden's run stopped early: ..."), the signals are compared over
+/// the windows both cover completely and the metrics are not compared —, a
+/// signal in one but not
 /// the other, a window value of the run's envelope with no golden value of
 /// the same side (min/max) within its band at any window within ±shift_s, or
 /// a golden window value with no such run value (a missing peak), and a
 /// metric outside its tolerance or null against a number. Tolerances are the
 /// defaults with `tolerance_overrides` (the case's golden_tolerances; the case
 /// file's hash is in the metadata, so they are the ones that were blessed).
+/// The signals out of band are listed by the time they first leave their
+/// band, earliest first (column order between equal times), after the
+/// metadata and missing-signal failures and before the metrics.
+/// `early_stop` is why the run ended before its duration (the run's status
+/// message, e.g. the torque reflex), empty when it ran to the end.
 /// Throws InputError only for malformed overrides.
 GoldenComparison CompareToGolden(const Golden& golden, const Trace& trace,
                                  const nlohmann::json& metrics, const GoldenMetadata& run_meta,
-                                 const nlohmann::json& tolerance_overrides);
+                                 const nlohmann::json& tolerance_overrides,
+                                 const std::string& early_stop = {});
 
 /// The file text of a golden (deterministic: same golden, same bytes).
 std::string GoldenToText(const Golden& golden);

@@ -11,13 +11,17 @@ namespace faultbench {
 
 /// Metrics of a run; empty where the run has no such event. Units in names.
 struct RunMetrics {
-  /// Peak true contact force on plate, bench or screw head after a contact
-  /// loss (from the first touch after the loss until a push starts or the run
-  /// ends), N; 0 if the tool touched none after the loss, empty without one.
+  /// Peak true contact force on what the tool strikes after a contact loss:
+  /// plate, bench, screw head and, in a case with one, the body part resting
+  /// on the plate (channel hand_plate; the falling bit lands on it) — from
+  /// the first touch after the loss until a push starts or the run ends, N;
+  /// 0 if the tool touched none after the loss, empty without one. (The
+  /// hand pushing the housing, channel human, is not struck by the falling
+  /// tool and is not counted; its peak is peak_human_force_n.)
   std::optional<double> impact_force_contact_loss_n;
-  /// Peak true contact force on plate, bench or head after the push is
-  /// released (from the first touch after the release), N; 0 if nothing is
-  /// touched, empty without a push.
+  /// Peak true contact force on the same bodies after the push is released
+  /// (from the first touch after the release), N; 0 if nothing is touched,
+  /// empty without a push.
   std::optional<double> impact_force_after_push_n;
   /// The same two impacts on the robot's estimate |f_ext|, N.
   std::optional<double> impact_f_ext_contact_loss_n;

@@ -70,7 +70,10 @@ inline double HandPhaseValue(HandPhase phase) { return static_cast<double>(stati
 /// rigid plate, the body part cannot move away from the tool, so its
 /// effective mass does not enter the contact: the tool's bit tip meets the
 /// tissue spring of the region, F = max(0, k δ + c δ̇) upwards while the tip
-/// is δ below the top (c = CellParams::hand_damping_n_s_per_m). Present
+/// is δ below the top (c = CellParams::hand_damping_n_s_per_m) — or, when
+/// the tip is nearer the rim of the disc than the top (it came in from the
+/// side, e.g. sliding along the plate), F = max(0, k δ_r + c δ̇_r) radially
+/// outwards with δ_r = radius − distance from the axis. Present
 /// only when enabled (a case assigns channel "hand_plate" a body region);
 /// it acts only after PlaceHandOnPlate().
 struct RestingHand {
