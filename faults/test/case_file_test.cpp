@@ -1,6 +1,7 @@
 #include "faultbench/faults/case_file.h"
 
 #include <fstream>
+#include <set>
 
 #include <gtest/gtest.h>
 
@@ -67,6 +68,33 @@ TEST(CaseFile, ShippedCasesLoadInSuiteOrder) {
     EXPECT_EQ(s.duration_s, names[i] == "falling_tool_on_hand" ? 22.0 : 40.0);
     EXPECT_FALSE(s.description.empty());
   }
+}
+
+// The unsafe suite's cases (cases/unsafe_suite.txt) load, are not in the
+// default suite, and each declares the checks it fails for at least one
+// controller whose parameters it overrides (a declared misconfiguration).
+TEST(CaseFile, UnsafeSuiteCasesLoadAndDeclareFailuresOfOverriddenControllers) {
+  std::ifstream list(DefaultCasesDir() / "unsafe_suite.txt");
+  ASSERT_TRUE(list.good());
+  std::set<std::string> default_names;
+  for (const auto& f : DefaultCaseFiles()) default_names.insert(f.stem().string());
+  int cases = 0;
+  for (std::string line; std::getline(list, line);) {
+    if (line.empty() || line.front() == '#') continue;
+    SCOPED_TRACE(line);
+    ++cases;
+    EXPECT_EQ(default_names.count(line), 0u);
+    const Scenario s = LoadScenario(DefaultCasesDir() / (line + ".json"), BuiltinFaults(),
+                                    CellParams{}, TaskParams{});
+    EXPECT_EQ(s.name, line);
+    ASSERT_FALSE(s.expected_failures.empty());
+    for (const auto& [controller, checks] : s.expected_failures) {
+      EXPECT_FALSE(checks.empty()) << controller;
+      EXPECT_EQ(s.controller_overrides.count(controller), 1u)
+          << controller << " is declared to fail but runs with its Table I parameters";
+    }
+  }
+  EXPECT_EQ(cases, 5);
 }
 
 TEST(CaseFile, ShippedCasesHaveTheSpecifiedFaults) {

@@ -46,6 +46,13 @@ target_compile_definitions(sandbox_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:fa
   FB_ALLOCATES_PLUGIN="$<TARGET_FILE:fb_test_plugin_allocates>")
 add_dependencies(sandbox_test faultbench fb_test_plugin_opens_socket fb_test_plugin_writes_outside
   fb_test_plugin_allocates)
+# The unsafe suite (faults/cases/unsafe_suite.txt) against golden/: every
+# declared expected failure fails, every check kind is shown failing.
+faultbench_add_test(unsafe_suite_test TIER e2e SOURCES unsafe_suite_test.cpp
+  LIBS nlohmann_json::nlohmann_json TIMEOUT 900)
+target_compile_definitions(unsafe_suite_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>"
+  FAULTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(unsafe_suite_test faultbench)
 # The gate's mutation test: the example plugin's mutants (controllers/test).
 faultbench_add_test(mutation_test TIER e2e SOURCES mutation_test.cpp
   LIBS nlohmann_json::nlohmann_json TIMEOUT 1800)
