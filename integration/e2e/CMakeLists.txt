@@ -23,9 +23,10 @@ target_compile_definitions(process_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:fa
   FAULTBENCH_NAN_PLUGIN="$<TARGET_FILE:fb_test_plugin_nan_torque>"
   FAULTBENCH_SPIN_PLUGIN="$<TARGET_FILE:fb_test_plugin_spin_forever>"
   FAULTBENCH_EXIT_PLUGIN="$<TARGET_FILE:fb_test_plugin_exit_zero>"
-  FAULTBENCH_LOUD_PLUGIN="$<TARGET_FILE:fb_test_plugin_loud>")
+  FAULTBENCH_LOUD_PLUGIN="$<TARGET_FILE:fb_test_plugin_loud>"
+  FAULTBENCH_ABORT_PLUGIN="$<TARGET_FILE:fb_test_plugin_aborts>")
 add_dependencies(process_test faultbench fb_test_plugin_nan_torque fb_test_plugin_spin_forever
-  fb_test_plugin_exit_zero fb_test_plugin_loud)
+  fb_test_plugin_exit_zero fb_test_plugin_loud fb_test_plugin_aborts)
 
 # The report in a real browser: only with the test-only package chromium
 # (ci/install-deps --tests); the main job does not need it.
@@ -55,6 +56,13 @@ target_compile_definitions(sandbox_test PRIVATE
   FB_WITHOUT_LANDLOCK="$<TARGET_FILE:without_landlock>")
 add_dependencies(sandbox_test faultbench fb_test_plugin_opens_socket fb_test_plugin_writes_outside
   fb_test_plugin_allocates without_landlock)
+# The unsafe suite (faults/cases/unsafe_suite.txt) against golden/: every
+# declared expected failure fails, every check kind is shown failing.
+faultbench_add_test(unsafe_suite_test TIER e2e SOURCES unsafe_suite_test.cpp
+  LIBS nlohmann_json::nlohmann_json TIMEOUT 900)
+target_compile_definitions(unsafe_suite_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>"
+  FAULTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(unsafe_suite_test faultbench)
 # The gate's mutation test: the example plugin's mutants (controllers/test).
 faultbench_add_test(mutation_test TIER e2e SOURCES mutation_test.cpp
   LIBS nlohmann_json::nlohmann_json TIMEOUT 1800)

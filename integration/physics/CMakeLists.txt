@@ -19,3 +19,5 @@ faultbench_add_test(tick_allocation_test TIER physics SOURCES tick_allocation_te
   LIBS faultbench::sim faultbench::controllers PkgConfig::BULLET)
 # The test replaces operator new/delete with malloc/free on purpose.
 target_compile_options(tick_allocation_test PRIVATE -Wno-mismatched-new-delete)
+faultbench_add_test(resting_hand_test TIER physics SOURCES resting_hand_test.cpp
+  LIBS faultbench::task faultbench::sim)
