@@ -485,8 +485,10 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
     promises[{item.scenario.name, item.controller_label}] =
         item.promises.declared ? "declared" : "none";
   }
-  std::printf("%-16s %-24s %-7s %9s %9s %9s %9s %7s %-8s\n", "case", "controller", "verdict",
-              "F_loss", "Fext_loss", "F_push", "Fext_push", "wall_s", "promises");
+  // Checks per basis: measured / reported (controller telemetry) / mixed.
+  std::printf("%-16s %-24s %-7s %9s %9s %9s %9s %7s %-8s %s\n", "case", "controller", "verdict",
+              "F_loss", "Fext_loss", "F_push", "Fext_push", "wall_s", "promises",
+              "checks meas/rep/mixed");
   for (const fb::RunResult& r : records) {
     failed += r.verdict == fb::Verdict::kFail;
     errors += r.verdict == fb::Verdict::kError;
@@ -496,14 +498,20 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
     };
     if (r.details) simulated += r.details->simulated_s;
     const auto declared = promises.find({r.case_name, r.controller});
-    std::printf("%-16s %-24s %-7s %9s %9s %9s %9s %7s %-8s\n", r.case_name.c_str(),
+    std::string bases = "-";
+    if (r.details) {
+      int n[3] = {0, 0, 0};
+      for (const fb::CheckResult& c : r.details->checks) ++n[static_cast<int>(c.basis)];
+      bases = std::to_string(n[0]) + "/" + std::to_string(n[1]) + "/" + std::to_string(n[2]);
+    }
+    std::printf("%-16s %-24s %-7s %9s %9s %9s %9s %7s %-8s %s\n", r.case_name.c_str(),
                 r.controller.c_str(), fb::VerdictName(r.verdict).c_str(),
                 metric(&fb::RunMetrics::impact_force_contact_loss_n).c_str(),
                 metric(&fb::RunMetrics::impact_f_ext_contact_loss_n).c_str(),
                 metric(&fb::RunMetrics::impact_force_after_push_n).c_str(),
                 metric(&fb::RunMetrics::impact_f_ext_after_push_n).c_str(),
                 FormatMetric(r.wall_s).c_str(),
-                declared == promises.end() ? "-" : declared->second.c_str());
+                declared == promises.end() ? "-" : declared->second.c_str(), bases.c_str());
     for (const std::string& reason : r.reasons) std::printf("    %s\n", reason.c_str());
     if (r.details) {
       for (const std::string& note : r.details->notes) {

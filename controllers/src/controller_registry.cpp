@@ -13,6 +13,7 @@ void TankPromises(const EnergyTankParams& t, ControllerPromises* p) {
   p->tank_min_j = t.energy_min_j;
   p->tank_max_j = t.energy_max_j;
   p->tank_initial_j = t.energy_initial_j;
+  p->tank_power_min_w = t.power_min_w;
 }
 
 std::vector<BuiltinController> MakeTable() {
@@ -49,6 +50,8 @@ std::vector<BuiltinController> MakeTable() {
                    [](const nlohmann::json& params, const std::string& source) {
                      ControllerPromises out;
                      TankPromises(HybridForceImpedanceParams::FromJson(params, source).tank, &out);
+                     // The tank powers only the force loop; the constant-stiffness
+                     // spring is not tank-powered: tank_powers_all stays false.
                      out.source = "hybrid_force_impedance parameters tank_* (paper Table I)";
                      return out;
                    }});

@@ -158,6 +158,11 @@ ControllerPromises EnergyAwareImpedancePromises(const EnergyAwareImpedanceParams
   out.tank_min_j = p.tank.energy_min_j;
   out.tank_max_j = p.tank.energy_max_j;
   out.tank_initial_j = p.tank.energy_initial_j;
+  out.tank_power_min_w = p.tank.power_min_w;
+  // γ scales the whole spring torque (eq. 15) and the rest, −β D q̇ with
+  // β >= 1 (eq. 17-18), only dissipates: the tank powers all non-dissipative
+  // torque (up to the torque-rate limiter's correction, see controllers/README.md).
+  out.tank_powers_all = true;
   if (p.stiffness_coupling_n_per_rad == 0.0) {
     out.stiffness_translational_n_per_m = p.stiffness_translational_n_per_m;
     out.stiffness_rotational_nm_per_rad = p.stiffness_rotational_n_m_per_rad;

@@ -204,15 +204,16 @@ ControllerPromises PluginPromises(const std::string& path, const nlohmann::json&
     throw InputError(where + ": struct_size = " + std::to_string(v.struct_size) +
                      ": must stay " + std::to_string(sizeof v) + " (the size the bench wrote)");
   }
-  if (v.version != FB_CONTROLLER_PROMISES_VERSION) {
+  if (v.version != 1u && v.version != FB_CONTROLLER_PROMISES_VERSION) {
     throw InputError(where + ": version = " + std::to_string(v.version) +
-                     ": this faultbench knows promises version " +
+                     ": this faultbench knows promises versions 1 to " +
                      std::to_string(FB_CONTROLLER_PROMISES_VERSION));
   }
-  if ((v.declared & ~FB_PROMISE_KNOWN_BITS) != 0) {
+  const uint32_t known = v.version == 1u ? FB_PROMISE_KNOWN_BITS_V1 : FB_PROMISE_KNOWN_BITS;
+  if ((v.declared & ~known) != 0) {
     throw InputError(where + ": declared = " + Bits(v.declared) + ": unknown bits " +
-                     Bits(v.declared & ~FB_PROMISE_KNOWN_BITS) + " (known: " +
-                     Bits(FB_PROMISE_KNOWN_BITS) + ")");
+                     Bits(v.declared & ~known) + " (known in version " +
+                     std::to_string(v.version) + ": " + Bits(known) + ")");
   }
   const auto take = [&](uint32_t bit, double value, const char* field,
                         std::optional<double>* out) {
@@ -232,6 +233,17 @@ ControllerPromises PluginPromises(const std::string& path, const nlohmann::json&
        &p.stiffness_translational_n_per_m);
   take(FB_PROMISE_STIFFNESS, v.stiffness_rotational_nm_per_rad, "stiffness_rotational_nm_per_rad",
        &p.stiffness_rotational_nm_per_rad);
+  take(FB_PROMISE_TANK_POWER_MIN, v.tank_power_min_w, "tank_power_min_w", &p.tank_power_min_w);
+  if (p.tank_power_min_w && *p.tank_power_min_w > 0.0) {
+    throw InputError(where + ": tank_power_min_w = " + std::to_string(*p.tank_power_min_w) +
+                     " W: must be <= 0 (the most negative tank flow, P_tank lower limit)");
+  }
+  p.tank_powers_all = (v.declared & FB_PROMISE_TANK_POWERS_ALL) != 0;
+  if (p.tank_powers_all && !(p.tank_min_j && p.tank_initial_j)) {
+    throw InputError(where + ": declared = " + Bits(v.declared) +
+                     ": FB_PROMISE_TANK_POWERS_ALL needs FB_PROMISE_TANK_MIN and "
+                     "FB_PROMISE_PASSIVITY (the bound E_tank(0) - tank_min_j)");
+  }
   const double lo = p.tank_min_j.value_or(-HUGE_VAL), hi = p.tank_max_j.value_or(HUGE_VAL);
   const double e0 = p.tank_initial_j.value_or(lo);
   if (!(lo <= e0 && e0 <= hi)) {

@@ -132,7 +132,7 @@ TEST(PluginPromises, ExamplePluginDeclaresWhatItsBuiltinTwinDeclares) {
   const ControllerPromises plugin = PromisesOf(FB_ENERGY_AWARE_PLUGIN, params, "t");
   const ControllerPromises builtin = PromisesOf("energy_aware_impedance", params, "t");
   EXPECT_TRUE(plugin.declared);
-  EXPECT_EQ(plugin.declared_by, std::string(FB_ENERGY_AWARE_PLUGIN) + ": fb_controller_promises v1");
+  EXPECT_EQ(plugin.declared_by, std::string(FB_ENERGY_AWARE_PLUGIN) + ": fb_controller_promises v2");
   EXPECT_EQ(builtin.declared_by, "registry entry energy_aware_impedance");
   // The values the parameters give (an oracle written out, not the shared function).
   EXPECT_EQ(plugin.max_e_total_j, 0.65);
@@ -142,6 +142,10 @@ TEST(PluginPromises, ExamplePluginDeclaresWhatItsBuiltinTwinDeclares) {
   EXPECT_EQ(plugin.tank_initial_j, 3.0);
   EXPECT_EQ(plugin.stiffness_translational_n_per_m, 800.0);
   EXPECT_EQ(plugin.stiffness_rotational_nm_per_rad, 40.0);
+  EXPECT_EQ(plugin.tank_power_min_w, -0.175);
+  EXPECT_TRUE(plugin.tank_powers_all);
+  EXPECT_EQ(builtin.tank_powers_all, plugin.tank_powers_all);
+  EXPECT_EQ(builtin.tank_power_min_w, plugin.tank_power_min_w);
   for (const ControllerPromises* p : {&builtin}) {
     EXPECT_EQ(p->max_e_total_j, plugin.max_e_total_j);
     EXPECT_EQ(p->max_power_w, plugin.max_power_w);
@@ -179,6 +183,11 @@ TEST(PluginPromises, BuiltinsDeclareThroughTheirRegistryEntry) {
   const ControllerPromises h = PromisesOf("hybrid_force_impedance", {}, "t");
   EXPECT_TRUE(h.declared);
   EXPECT_EQ(h.tank_initial_j, 3.0);
+  EXPECT_EQ(h.tank_power_min_w, -0.175);
+  // Its tank powers only the force loop, not the constant-stiffness spring.
+  EXPECT_FALSE(h.tank_powers_all);
+  EXPECT_FALSE(c.tank_powers_all);
+  EXPECT_TRUE(PromisesOf("energy_aware_impedance", {}, "t").tank_powers_all);
 }
 
 }  // namespace
@@ -203,8 +212,25 @@ TEST(PluginPromises, BadDeclarationsAreInputErrorsNamingThePlugin) {
   EXPECT_EQ(ok.max_e_total_j, 0.7);
   EXPECT_FALSE(ok.max_power_w);  // no bit, no promise
   EXPECT_EQ(PromiseErrorOf("fails"), where + " failed: cannot tell");
-  EXPECT_EQ(PromiseErrorOf("version"), where + ": version = 7: this faultbench knows promises version 1");
-  EXPECT_EQ(PromiseErrorOf("bits"), where + ": declared = 0x21d: unknown bits 0x200 (known: 0x3f)");
+  // Version 2: the tank's power limit and "the tank powers all of it".
+  const ControllerPromises v2 = PluginPromises(FB_TEST_PLUGIN_BAD_PROMISES, {{"fault", "v2"}}, "t");
+  EXPECT_TRUE(v2.tank_powers_all);
+  EXPECT_EQ(v2.tank_power_min_w, -0.175);
+  EXPECT_EQ(v2.declared_by, std::string(FB_TEST_PLUGIN_BAD_PROMISES) + ": fb_controller_promises v2");
+  EXPECT_FALSE(ok.tank_powers_all);
+  EXPECT_FALSE(ok.tank_power_min_w);
+  EXPECT_EQ(PromiseErrorOf("version"),
+            where + ": version = 7: this faultbench knows promises versions 1 to 2");
+  EXPECT_EQ(PromiseErrorOf("bits"),
+            where + ": declared = 0x21d: unknown bits 0x200 (known in version 2: 0xff)");
+  EXPECT_EQ(PromiseErrorOf("v1_new_bit"),
+            where + ": declared = 0x9d: unknown bits 0x80 (known in version 1: 0x3f)");
+  EXPECT_EQ(PromiseErrorOf("pmin_positive"),
+            where + ": tank_power_min_w = 0.100000 W: must be <= 0 (the most negative tank "
+                    "flow, P_tank lower limit)");
+  EXPECT_EQ(PromiseErrorOf("all_without_tank"),
+            where + ": declared = 0x99: FB_PROMISE_TANK_POWERS_ALL needs FB_PROMISE_TANK_MIN "
+                    "and FB_PROMISE_PASSIVITY (the bound E_tank(0) - tank_min_j)");
   EXPECT_EQ(PromiseErrorOf("size"), where + ": struct_size = 8: must stay " +
                                         std::to_string(sizeof(fb_promises)) +
                                         " (the size the bench wrote)");

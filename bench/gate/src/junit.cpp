@@ -82,7 +82,8 @@ std::string JunitXml(const std::vector<RunResult>& runs, double wall_s) {
     if (r.details) {
       for (const CheckResult& c : r.details->checks) {
         if (c.passed) continue;
-        text += "check " + c.name + ": value " + FormatNumber(c.value) + " " + c.unit +
+        text += "check " + c.name + " (" + CheckBasisName(c.basis) + "): value " +
+                FormatNumber(c.value) + " " + c.unit +
                 ", limit " + FormatNumber(c.limit) + " " + c.unit + ", margin " +
                 CheckMarginText(c) + (c.first_violation_s
                                           ? ", first at t = " + FormatNumber(*c.first_violation_s) + " s"

@@ -270,6 +270,12 @@ CheckResult CheckResultFromJson(const json& value, const std::string& source,
   c.first_violation_s = r.NumberOrNull("first_violation_s");
   c.detail = r.String("detail");
   c.lower_bound = r.Bool("lower_bound");
+  const std::string basis = r.String("basis");
+  if (basis != "measured" && basis != "reported" && basis != "mixed") {
+    r.Fail(r.Pointer("basis"), value.at("basis"),
+           "must be \"measured\", \"reported\" or \"mixed\"");
+  }
+  c.basis = CheckBasisFromName(basis, source + ": " + r.Pointer("basis"));
   r.Finish();
   return c;
 }

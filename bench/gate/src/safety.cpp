@@ -318,7 +318,156 @@ CheckResult EnergyTotal(const Trace& trace, double max_j, const std::string& sou
                     FormatNumber(kEnergyTolerance_j) + " J on two or more consecutive ticks; max " +
                     FormatNumber(value) + " J" + AtTime(value_t) + "; " +
                     std::to_string(single_ticks) + " allowed one-tick transient(s)",
-                /*lower_bound=*/false};
+                /*lower_bound=*/false, CheckBasis::kMixed};
+  return c;
+}
+
+// ------------------------------------------------- measured energy checks ---
+
+// P(k) = Σ_j tau_cmd_j(k)·dq_j(k), its terms' magnitudes Σ_j |tau_cmd_j(k)·dq_j(k)|,
+// and the physics' tick-mean power p_ctrl_w(k), per row.
+struct MeasuredPower {
+  std::vector<double> p_w, abs_w, physics_w;
+};
+
+MeasuredPower MotionPower(const Trace& trace, const std::string& check) {
+  std::vector<size_t> tau, dq;
+  for (int j = 1; j <= 7; ++j) {
+    tau.push_back(Column(trace, "tau_cmd" + std::to_string(j), check));
+    dq.push_back(Column(trace, "dq" + std::to_string(j), check));
+  }
+  const size_t physics = Column(trace, "p_ctrl_w", check);
+  MeasuredPower m;
+  m.p_w.reserve(trace.num_rows());
+  m.abs_w.reserve(trace.num_rows());
+  for (size_t r = 0; r < trace.num_rows(); ++r) {
+    double p = 0.0, a = 0.0;
+    for (size_t j = 0; j < tau.size(); ++j) {
+      const double term = trace.at(r, tau[j]) * trace.at(r, dq[j]);
+      p += term;
+      a += std::abs(term);
+    }
+    m.p_w.push_back(p);
+    m.abs_w.push_back(a);
+    m.physics_w.push_back(trace.at(r, physics));
+  }
+  return m;
+}
+
+// Largest value of v and its row (v non-empty).
+size_t ArgMax(const std::vector<double>& v) {
+  return static_cast<size_t>(std::max_element(v.begin(), v.end()) - v.begin());
+}
+
+constexpr const char* kPowerFormula =
+    "P(k) = sum_j tau_cmd_j(k) * dq_j(k) (the controller's torque, without the bench's gravity "
+    "compensation, times the true joint velocity at the start of tick k, the sample the "
+    "controller computed it from)";
+
+// max_k P(k) ≤ limit + kPowerTolerance_w.
+CheckResult PowerBound(const std::string& name, const Trace& trace, const MeasuredPower& m,
+                       double limit_w, const std::string& limit_source, const std::string& why) {
+  const size_t t = trace.ColumnIndex("t_s");
+  CheckResult c;
+  c.name = name;
+  c.unit = "W";
+  c.limit = limit_w;
+  c.limit_source = limit_source;
+  c.basis = CheckBasis::kMeasured;
+  if (trace.num_rows() == 0) {
+    c.detail = "no ticks";
+    return c;
+  }
+  for (size_t r = 0; r < m.p_w.size(); ++r) {
+    if (m.p_w[r] > limit_w + kPowerTolerance_w) {
+      c.first_violation_s = trace.at(r, t);
+      break;
+    }
+  }
+  const size_t worst = ArgMax(m.p_w), worst_physics = ArgMax(m.physics_w);
+  c.value = m.p_w[worst];
+  c.passed = !c.first_violation_s;
+  c.detail = std::string(kPowerFormula) + "; " + why + "; fails above the limit + " +
+             FormatNumber(kPowerTolerance_w) + " W on any tick; for comparison the physics' " +
+             "tick-mean power p_ctrl_w (velocity after each substep) peaks at " +
+             FormatNumber(m.physics_w[worst_physics]) + " W (t_s " +
+             FormatNumber(trace.at(worst_physics, t)) + " s); max P " + FormatNumber(c.value) +
+             " W" + AtTime(trace.at(worst, t));
+  return c;
+}
+
+// e_kin_j(k) ≤ max + kEnergyTolerance_j at the end of every tick.
+CheckResult EnergyKinetic(const Trace& trace, double max_j, const std::string& source,
+                          double dt) {
+  const size_t t = trace.ColumnIndex("t_s");
+  const size_t kin = Column(trace, "e_kin_j", "energy_kinetic");
+  CheckResult c;
+  c.name = "energy_kinetic";
+  c.unit = "J";
+  c.limit = max_j;
+  c.limit_source = "max_e_total_j (" + source + ")";
+  c.basis = CheckBasis::kMeasured;
+  std::optional<double> worst_t;
+  for (size_t r = 0; r < trace.num_rows(); ++r) {
+    const double e = trace.at(r, kin);
+    const double end_s = trace.at(r, t) + dt;
+    if (!worst_t || e > c.value) {
+      c.value = e;
+      worst_t = end_s;
+    }
+    if (!c.first_violation_s && e > max_j + kEnergyTolerance_j) c.first_violation_s = end_s;
+  }
+  c.passed = !c.first_violation_s;
+  c.detail = "E_kin = e_kin_j, the robot's kinetic energy from the physics' link velocities at the "
+             "end of each tick (time = t_s + " + FormatNumber(dt) + " s); E_kin <= E_total because "
+             "the spring potential is >= 0, so E_kin above the promised E_total maximum + " +
+             FormatNumber(kEnergyTolerance_j) + " J on any tick fails; max " +
+             FormatNumber(c.value) + " J" + AtTime(worst_t);
+  return c;
+}
+
+// W(k) = Σ_{i≤k} P(i)·dt ≤ E_tank(0) − E̲_tank (+ tolerance).
+CheckResult PassivityMeasured(const Trace& trace, const MeasuredPower& m,
+                              const ControllerPromises& p, double dt) {
+  const size_t t = trace.ColumnIndex("t_s");
+  const size_t w_physics = Column(trace, "w_ctrl_j", "passivity_measured");
+  const double bound = *p.tank_initial_j - *p.tank_min_j;
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  CheckResult c;
+  c.name = "passivity_measured";
+  c.unit = "J";
+  c.limit = bound;
+  c.limit_source = "tank_initial_j - tank_min_j = " + FormatNumber(*p.tank_initial_j) + " - " +
+                   FormatNumber(*p.tank_min_j) + " J, the tank powers all non-dissipative "
+                   "torque (" + p.source + ")";
+  c.basis = CheckBasis::kMeasured;
+  double w = 0.0, magnitude = 0.0, max_physics = 0.0, tolerance = kWorkTolerance_j;
+  std::optional<double> worst_t, worst_physics_t;
+  for (size_t r = 0; r < m.p_w.size(); ++r) {
+    w += m.p_w[r] * dt;
+    magnitude += m.abs_w[r] * dt;
+    tolerance = kWorkTolerance_j + 2.0 * static_cast<double>(r + 8) * kEps * magnitude;
+    if (!worst_t || w > c.value) {
+      c.value = w;
+      worst_t = trace.at(r, t);
+    }
+    const double wp = trace.at(r, w_physics);
+    if (!worst_physics_t || wp > max_physics) {
+      max_physics = wp;
+      worst_physics_t = trace.at(r, t);
+    }
+    if (!c.first_violation_s && w > bound + tolerance) c.first_violation_s = trace.at(r, t);
+  }
+  c.passed = !c.first_violation_s;
+  c.detail = "W(k) = sum over ticks i <= k of P(i) * " + FormatNumber(dt) + " s, " + kPowerFormula +
+             "; with every non-dissipative joule drawn from the tank and harvested energy "
+             "showing as negative work, W(k) <= E_tank(0) - tank minimum on every tick, no "
+             "telemetry needed; tolerance " + FormatNumber(kWorkTolerance_j) +
+             " J + round-off bound (" + FormatNumber(tolerance) + " J at the end); for comparison "
+             "the physics' w_ctrl_j (velocity after each substep) peaks at " +
+             FormatNumber(max_physics) + " J (t_s " +
+             FormatNumber(worst_physics_t.value_or(0.0)) + " s); max W " + FormatNumber(c.value) +
+             " J" + AtTime(worst_t);
   return c;
 }
 
@@ -352,7 +501,8 @@ CheckResult TankBounds(const Trace& trace, const ControllerPromises& p) {
   c.detail = "ctl_e_tank_j in [" + FormatNumber(min_e) + ", " + FormatNumber(max_e) +
              "] J; promised [" + (p.tank_min_j ? FormatNumber(lo) : std::string("-inf")) + ", " +
              (p.tank_max_j ? FormatNumber(hi) : std::string("inf")) + "] J +/- " +
-             FormatNumber(kTankTolerance_j) + " J";
+             FormatNumber(kTankTolerance_j) + " J (the controller's report)";
+  c.basis = CheckBasis::kReported;
   return c;
 }
 
@@ -377,8 +527,9 @@ CheckResult Passivity(const Trace& trace, double initial_j, const std::string& s
                 "w_ctrl_j(k) - (E_tank(0) + harvested(k)), harvested(k) = sum over ticks i <= k of "
                 "max(0, ctl_tank_flow_w(i)) * " + FormatNumber(dt) + " s; max " +
                     FormatNumber(value) + " J" + AtTime(value_t) + "; harvested over the run " +
-                    FormatNumber(harvested) + " J",
-                /*lower_bound=*/false};
+                    FormatNumber(harvested) + " J (work from the physics, harvest from the "
+                    "controller's report)",
+                /*lower_bound=*/false, CheckBasis::kMixed};
   return c;
 }
 
@@ -387,6 +538,22 @@ std::string UnitSuffix(const std::string& unit) { return unit.empty() ? "" : " "
 }  // namespace
 
 // ------------------------------------------------------------- public ---
+
+std::string CheckBasisName(CheckBasis basis) {
+  switch (basis) {
+    case CheckBasis::kMeasured: return "measured";
+    case CheckBasis::kReported: return "reported";
+    case CheckBasis::kMixed: return "mixed";
+  }
+  throw InternalError("unknown check basis " + std::to_string(static_cast<int>(basis)));
+}
+
+CheckBasis CheckBasisFromName(const std::string& name, const std::string& where) {
+  if (name == "measured") return CheckBasis::kMeasured;
+  if (name == "reported") return CheckBasis::kReported;
+  if (name == "mixed") return CheckBasis::kMixed;
+  throw InputError(where + " = \"" + ValidUtf8(name) + "\": must be measured, reported or mixed");
+}
 
 std::string BodyAreaLimits::Label() const {
   return "area " + std::to_string(area_number) + " (" + region + ": " + area +
@@ -457,7 +624,8 @@ nlohmann::json CheckResult::ToJson() const {
           {"limit_source", limit_source},
           {"first_violation_s", first_violation_s ? json(*first_violation_s) : json(nullptr)},
           {"detail", detail},
-          {"lower_bound", lower_bound}};
+          {"lower_bound", lower_bound},
+          {"basis", CheckBasisName(basis)}};
 }
 
 SafetyReport EvaluateSafety(const SafetyInputs& in) {
@@ -486,19 +654,45 @@ SafetyReport EvaluateSafety(const SafetyInputs& in) {
     report.notes.push_back("no promises declared: " +
                            (p.declared_by.empty() ? std::string("the controller declared none")
                                                   : p.declared_by) +
-                           "; energy_total, tank_bounds and passivity cannot be checked");
+                           "; energy_kinetic, energy_total, power_motion, tank_power, "
+                           "passivity_measured, tank_bounds and passivity cannot be checked");
   } else {
     report.notes.push_back("promises declared by " + p.declared_by);
   }
-  if (p.max_power_w) {
-    report.notes.push_back("max_power_w = " + FormatNumber(*p.max_power_w) +
-                           " W declared, not checked: the bench has no measured motion-power check "
-                           "yet");
-  }
   if (p.max_e_total_j) {
+    report.checks.push_back(EnergyKinetic(in.trace, *p.max_e_total_j, p.source, in.control_dt_s));
     report.checks.push_back(EnergyTotal(in.trace, *p.max_e_total_j, p.source));
   } else {
-    report.notes.push_back("energy_total not checked: the controller promises no maximum E_total");
+    report.notes.push_back("energy_kinetic and energy_total not checked: the controller promises "
+                           "no maximum E_total");
+  }
+  const bool tank_all = p.tank_powers_all && p.tank_min_j && p.tank_initial_j;
+  std::optional<MeasuredPower> power;
+  if (p.max_power_w || tank_all) power = MotionPower(in.trace, "power_motion");
+  if (p.max_power_w) {
+    report.checks.push_back(PowerBound(
+        "power_motion", in.trace, *power, *p.max_power_w, "max_power_w (" + p.source + ")",
+        "the damping injection keeps the motion power P_motion = tau^T dq at or below "
+        "max_power_w at every control tick"));
+  } else {
+    report.notes.push_back("power_motion not checked: the controller promises no motion power "
+                           "bound");
+  }
+  if (tank_all && p.tank_power_min_w) {
+    report.checks.push_back(PowerBound(
+        "tank_power", in.trace, *power, -*p.tank_power_min_w,
+        "-tank_power_min_w, the tank powers all non-dissipative torque (" + p.source + ")",
+        "the tank never gives more than -P_tank_min to the torque and the rest of the torque only "
+        "dissipates, so P(k) <= -tank_power_min_w"));
+  }
+  if (tank_all) {
+    report.checks.push_back(PassivityMeasured(in.trace, *power, p, in.control_dt_s));
+  } else if (p.tank_min_j || p.tank_initial_j) {
+    report.notes.push_back(
+        "passivity_measured and tank_power not checked: the controller does not promise that its "
+        "tank powers all of its non-dissipative torque (a tank that powers only part of it, e.g. "
+        "a force loop, bounds nothing the bench can measure in the total torque); its tank is "
+        "judged on its own report only (tank_bounds: reported, passivity: mixed)");
   }
   if (p.tank_min_j || p.tank_max_j) {
     report.checks.push_back(TankBounds(in.trace, p));
@@ -553,7 +747,8 @@ VerdictResult DecideVerdict(bool run_errored, const std::string& error_message,
                                ")");
     } else if (!c.passed && !expected_to_fail) {
       const std::string unit = UnitSuffix(c.unit);
-      result.reasons.push_back("check " + c.name + " failed: value " + FormatNumber(c.value) + unit +
+      result.reasons.push_back("check " + c.name + " failed (" + CheckBasisName(c.basis) +
+                               "): value " + FormatNumber(c.value) + unit +
                                (c.lower_bound ? " < " : " > ") + "limit " + FormatNumber(c.limit) +
                                unit + " (" + c.limit_source + ")" + AtTime(c.first_violation_s));
     } else if (c.passed && expected_to_fail) {

@@ -86,11 +86,11 @@ TEST(Junit, FailedChecksCarryValueLimitAndMargin) {
   fine.passed = true;
   d.checks = {over, under, fine};
   const std::string xml = JunitXml({r}, 1.0);
-  EXPECT_NE(xml.find("check iso_transient_force_human: value 300 N, limit 280 N, margin -7.1 %, "
+  EXPECT_NE(xml.find("check iso_transient_force_human (measured): value 300 N, limit 280 N, margin -7.1 %, "
                      "first at t = 24.5 s (ISO/TS 15066 Table A.2, area 22)\n"),
             std::string::npos)
       << xml;
-  EXPECT_NE(xml.find("check task_screw_removed: value 0.5 1, limit 1 1, margin -50.0 % (case)\n"),
+  EXPECT_NE(xml.find("check task_screw_removed (measured): value 0.5 1, limit 1 1, margin -50.0 % (case)\n"),
             std::string::npos)
       << xml;
   EXPECT_EQ(xml.find("iso_quasi_static_force_human"), std::string::npos) << xml;

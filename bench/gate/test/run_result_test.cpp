@@ -204,8 +204,16 @@ TEST(RunResult, FromJsonNamesFilePointerValueAndWhatIsAllowed) {
   j = Judged().ToJson();
   j["checks"][0]["colour"] = 1;
   EXPECT_EQ(FromJsonError(j),
-            "out/summary.json: /checks/0/colour: unknown key; allowed here: detail, "
+            "out/summary.json: /checks/0/colour: unknown key; allowed here: basis, detail, "
             "first_violation_s, limit, limit_source, lower_bound, name, passed, unit, value");
+  j = Judged().ToJson();
+  j["checks"][0]["basis"] = "guessed";
+  EXPECT_EQ(FromJsonError(j),
+            "out/summary.json: /checks/0/basis: must be \"measured\", \"reported\" or "
+            "\"mixed\", got a string \"guessed\"");
+  j = Judged().ToJson();
+  j["checks"][0].erase("basis");
+  EXPECT_EQ(FromJsonError(j), "out/summary.json: /checks/0/basis: missing (required)");
   j = Judged().ToJson();
   j["violation"]["joint"] = 8;
   EXPECT_EQ(FromJsonError(j),

@@ -469,15 +469,16 @@ TEST(SafetyIso, ChecksAreNamedPerChannelInOrderAndTheEditionNoteIsReported) {
   EXPECT_EQ(names, (std::vector<std::string>{"iso_transient_force_human",
                                              "iso_transient_pressure_human",
                                              "iso_quasi_static_force_human", "torque_reflex",
-                                             "energy_total", "tank_bounds", "passivity"}));
+                                             "energy_kinetic", "energy_total", "tank_bounds",
+                                             "passivity"}));
   EXPECT_TRUE(HasNote(report, "ISO/TS 15066 limits from iso_ts_15066.json: " + Table().edition_note()));
   // No regions: no ISO checks.
   run.regions.clear();
-  EXPECT_EQ(run.Evaluate().checks.size(), 4u);
+  EXPECT_EQ(run.Evaluate().checks.size(), 5u);
   EXPECT_EQ(RunSafetyChecks(SafetyInputs{run.trace, run.regions, Table(), run.areas, std::nullopt,
                                          run.promises, kDt})
                 .size(),
-            4u);
+            5u);
 }
 
 TEST(SafetyIso, UnknownAreaAndMissingColumnsAreErrors) {
@@ -584,8 +585,9 @@ TEST(SafetyEnergy, AControllerThatDeclaredNothingIsSaidSoNeverSilently) {
   run.promises.declared_by = "p.so: no promises declared (the plugin exports no fb_controller_promises)";
   SafetyReport report = run.Evaluate();
   EXPECT_TRUE(HasNote(report, "no promises declared: p.so: no promises declared (the plugin exports "
-                              "no fb_controller_promises); energy_total, tank_bounds and passivity "
-                              "cannot be checked"));
+                              "no fb_controller_promises); energy_kinetic, energy_total, "
+                              "power_motion, tank_power, passivity_measured, tank_bounds and "
+                              "passivity cannot be checked"));
   run.promises.declared = true;
   run.promises.declared_by = "registry entry cartesian_impedance";
   report = run.Evaluate();
@@ -599,8 +601,14 @@ TEST(SafetyEnergy, NotRunWithoutAPromise) {
   EXPECT_FALSE(run.Has("tank_bounds"));
   EXPECT_FALSE(run.Has("passivity"));
   const SafetyReport report = run.Evaluate();
-  EXPECT_TRUE(HasNote(report, "energy_total not checked: the controller promises no maximum E_total"));
+  EXPECT_TRUE(HasNote(report, "energy_kinetic and energy_total not checked: the controller "
+                              "promises no maximum E_total"));
+  EXPECT_TRUE(HasNote(report, "power_motion not checked: the controller promises no motion power "
+                              "bound"));
   EXPECT_TRUE(HasNote(report, "passivity not checked"));
+  EXPECT_FALSE(run.Has("energy_kinetic"));
+  EXPECT_FALSE(run.Has("power_motion"));
+  EXPECT_FALSE(run.Has("passivity_measured"));
 }
 
 TEST(SafetyTank, BoundsWithinToleranceAndBothSides) {
@@ -664,6 +672,222 @@ TEST(SafetyPassivity, InjectedWorkIsBoundedByInitialPlusHarvestedEnergy) {
   EXPECT_TRUE(within.Check("passivity").passed);
 }
 
+// ------------------------------------------- measured power and work ---
+
+// A trace with the columns the measured checks read: per tick the torque and
+// velocity of each joint, the physics' e_kin_j, p_ctrl_w, w_ctrl_j and the
+// controller's (ignored by the measured checks) telemetry.
+struct MotionRow {
+  double tau[7] = {0, 0, 0, 0, 0, 0, 0};
+  double dq[7] = {0, 0, 0, 0, 0, 0, 0};
+  double e_kin = 0, p_ctrl = 0, w_ctrl = 0, u_spring = 0, e_tank = 3.0, tank_flow = 0;
+};
+
+Trace MotionTrace(size_t rows, const std::function<void(size_t, MotionRow&)>& fill) {
+  std::vector<std::string> columns = {"t_s"};
+  for (int j = 1; j <= 7; ++j) columns.push_back("tau_cmd" + std::to_string(j));
+  for (int j = 1; j <= 7; ++j) columns.push_back("dq" + std::to_string(j));
+  for (const char* c : {"e_kin_j", "p_ctrl_w", "w_ctrl_j", "ctl_u_spring_j", "ctl_e_tank_j",
+                        "ctl_tank_flow_w"}) {
+    columns.emplace_back(c);
+  }
+  Trace trace(columns);
+  for (size_t k = 0; k < rows; ++k) {
+    MotionRow r;
+    fill(k, r);
+    std::span<double> v = trace.AppendRow();
+    size_t i = 0;
+    v[i++] = static_cast<double>(k) * kDt;
+    for (double x : r.tau) v[i++] = x;
+    for (double x : r.dq) v[i++] = x;
+    for (double x : {r.e_kin, r.p_ctrl, r.w_ctrl, r.u_spring, r.e_tank, r.tank_flow}) v[i++] = x;
+  }
+  return trace;
+}
+
+// The energy-aware promises of paper Table I, declared through the v2 bits.
+ControllerPromises TankPowered() {
+  ControllerPromises p = Promised(0.7, 0.5, 5.0, 3.0, "Table I");
+  p.max_power_w = 0.5;
+  p.tank_power_min_w = -0.175;
+  p.tank_powers_all = true;
+  return p;
+}
+
+Case NoRegions(Trace t, const ControllerPromises& p) {
+  Case c{std::move(t)};
+  c.regions.clear();
+  c.areas.clear();
+  c.promises = p;
+  return c;
+}
+
+TEST(SafetyPower, MotionPowerIsTorqueTimesVelocityAtTheTickStartSummedOverJoints) {
+  // Closed form: joint 1 τ = 2 N·m, q̇ = 0.0005 k rad/s; joint 4 τ = −1 N·m,
+  // same q̇: P(k) = (2 − 1)·0.0005 k = 0.0005 k W, above 0.5 W from k = 1001.
+  // p_ctrl_w is set to 10 W throughout: the check must not read it.
+  Case run = NoRegions(MotionTrace(1500, [](size_t k, MotionRow& r) {
+    r.tau[0] = 2.0;
+    r.tau[3] = -1.0;
+    r.dq[0] = r.dq[3] = 0.0005 * static_cast<double>(k);
+    r.p_ctrl = 10.0;
+  }), TankPowered());
+  run.promises.tank_powers_all = false;  // power_motion alone
+  const CheckResult c = run.Check("power_motion");
+  EXPECT_FALSE(c.passed);
+  EXPECT_EQ(c.basis, CheckBasis::kMeasured);
+  EXPECT_EQ(c.limit, 0.5);
+  EXPECT_EQ(c.unit, "W");
+  EXPECT_NEAR(c.value, 0.0005 * 1499, 1e-12);
+  ASSERT_TRUE(c.first_violation_s);
+  EXPECT_NEAR(*c.first_violation_s, 1.001, 1e-12);
+  EXPECT_EQ(c.limit_source, "max_power_w (Table I)");
+  EXPECT_NE(c.detail.find("p_ctrl_w (velocity after each substep) peaks at 10 W"),
+            std::string::npos)
+      << c.detail;
+  EXPECT_FALSE(run.Has("tank_power"));
+  EXPECT_FALSE(run.Has("passivity_measured"));
+  EXPECT_TRUE(HasNote(run.Evaluate(),
+                      "passivity_measured and tank_power not checked: the controller does not "
+                      "promise that its tank powers all of its non-dissipative torque"));
+}
+
+TEST(SafetyPower, ToleranceIsRoundOffOnly) {
+  const auto at = [](double p_w) {
+    Case run = NoRegions(MotionTrace(10, [p_w](size_t, MotionRow& r) {
+      r.tau[6] = 1.0;
+      r.dq[6] = p_w;
+    }), TankPowered());
+    return run.Check("power_motion");
+  };
+  EXPECT_TRUE(at(0.5).passed);
+  EXPECT_TRUE(at(0.5 + 5e-10).passed);
+  EXPECT_FALSE(at(0.5 + 2e-9).passed);
+  // Negative power (dissipation) of any size passes.
+  EXPECT_TRUE(at(-100.0).passed);
+}
+
+TEST(SafetyPower, TankPowerBoundsPowerByTheTanksOutflowLimit) {
+  // P = 0.2 W on ticks 300-309 only: inside P̄_motion = 0.5 W, outside
+  // −P̲_tank = 0.175 W.
+  Case run = NoRegions(MotionTrace(1000, [](size_t k, MotionRow& r) {
+    r.tau[2] = 0.4;
+    r.dq[2] = (k >= 300 && k < 310) ? 0.5 : 0.1;
+  }), TankPowered());
+  EXPECT_TRUE(run.Check("power_motion").passed);
+  const CheckResult c = run.Check("tank_power");
+  EXPECT_FALSE(c.passed);
+  EXPECT_EQ(c.basis, CheckBasis::kMeasured);
+  EXPECT_DOUBLE_EQ(c.limit, 0.175);
+  EXPECT_NEAR(c.value, 0.2, 1e-15);
+  EXPECT_NEAR(*c.first_violation_s, 0.300, 1e-12);
+  EXPECT_EQ(c.limit_source,
+            "-tank_power_min_w, the tank powers all non-dissipative torque (Table I)");
+  // Without the promise that the tank powers everything, no tank_power check.
+  run.promises.tank_powers_all = false;
+  EXPECT_FALSE(run.Has("tank_power"));
+}
+
+TEST(SafetyPassivityMeasured, WorkFromTorqueAndVelocityIsBoundedByTheTankWithoutTelemetry) {
+  // P = 1 W from tick 0 (τ = 2 N·m, q̇ = 0.5 rad/s): W(k) = (k + 1)·1e-3 J
+  // crosses E_tank(0) − E̲ = 2.5 J on tick 2500. The telemetry claims a
+  // large harvest (10 W) and w_ctrl_j stays 0: the check reads neither.
+  const auto fill = [](size_t, MotionRow& r) {
+    r.tau[1] = 2.0;
+    r.dq[1] = 0.5;
+    r.tank_flow = 10.0;
+  };
+  Case run = NoRegions(MotionTrace(3000, fill), TankPowered());
+  run.promises.max_power_w = 2.0;  // power checks pass (P = 1 W), so only work matters
+  run.promises.tank_power_min_w = -2.0;
+  const CheckResult c = run.Check("passivity_measured");
+  EXPECT_FALSE(c.passed);
+  EXPECT_EQ(c.basis, CheckBasis::kMeasured);
+  EXPECT_DOUBLE_EQ(c.limit, 2.5);
+  EXPECT_NEAR(c.value, 3.0, 1e-9);
+  ASSERT_TRUE(c.first_violation_s);
+  EXPECT_NEAR(*c.first_violation_s, 2.500, 1e-12);
+  EXPECT_EQ(c.limit_source, "tank_initial_j - tank_min_j = 3 - 0.5 J, the tank powers all "
+                            "non-dissipative torque (Table I)");
+  // The reported-harvest passivity check is fooled by the telemetry: it passes.
+  const CheckResult reported = run.Check("passivity");
+  EXPECT_TRUE(reported.passed);
+  EXPECT_EQ(reported.basis, CheckBasis::kMixed);
+  // 2.4 J in total stays inside.
+  Case inside = NoRegions(MotionTrace(2400, fill), run.promises);
+  EXPECT_TRUE(inside.Check("passivity_measured").passed);
+}
+
+TEST(SafetyPassivityMeasured, HarvestedEnergyIsNegativeWork) {
+  // −1 W for 1 s (the robot drives the spring: W falls to −1 J), then +1 W:
+  // W = −1 + (k − 999)·1e-3 J crosses 2.5 J on tick 4500, not on tick 2500.
+  Case run = NoRegions(MotionTrace(5000, [](size_t k, MotionRow& r) {
+    r.tau[5] = 1.0;
+    r.dq[5] = k < 1000 ? -1.0 : 1.0;
+  }), TankPowered());
+  run.promises.max_power_w = 2.0;
+  run.promises.tank_power_min_w = -2.0;
+  const CheckResult c = run.Check("passivity_measured");
+  EXPECT_FALSE(c.passed);
+  EXPECT_NEAR(*c.first_violation_s, 4.500, 1e-12);
+  EXPECT_NEAR(c.value, -1.0 + 4000 * 1e-3, 1e-9);  // tick 4999
+}
+
+TEST(SafetyPassivityMeasured, RoundOffToleranceGrowsWithTheSummedMagnitude) {
+  // W exactly at the bound (+1e-10 J) passes; 1e-8 J above fails.
+  for (const double excess : {1e-10, 1e-8}) {
+    Case run = NoRegions(MotionTrace(2, [excess](size_t k, MotionRow& r) {
+      r.tau[0] = 1.0;
+      r.dq[0] = k == 0 ? 2500.0 : excess / kDt;
+    }), TankPowered());
+    run.promises.max_power_w = 1e7;
+    run.promises.tank_power_min_w = -1e7;
+    EXPECT_EQ(run.Check("passivity_measured").passed, excess < 1e-9) << excess;
+  }
+}
+
+TEST(SafetyEnergyKinetic, KineticEnergyAloneAboveTheEnergyBoundFails) {
+  // e_kin = 0.8 J on row 40 (the end of tick 40, t = 0.041 s) > 0.7 J.
+  Case run = NoRegions(MotionTrace(100, [](size_t k, MotionRow& r) {
+    r.e_kin = k == 40 ? 0.8 : 0.1;
+  }), TankPowered());
+  const CheckResult c = run.Check("energy_kinetic");
+  EXPECT_FALSE(c.passed);
+  EXPECT_EQ(c.basis, CheckBasis::kMeasured);
+  EXPECT_DOUBLE_EQ(c.value, 0.8);
+  EXPECT_EQ(c.limit, 0.7);
+  EXPECT_NEAR(*c.first_violation_s, 0.041, 1e-12);
+  EXPECT_EQ(c.limit_source, "max_e_total_j (Table I)");
+  Case close = NoRegions(MotionTrace(100, [](size_t, MotionRow& r) { r.e_kin = 0.7 + 5e-7; }),
+                         TankPowered());
+  EXPECT_TRUE(close.Check("energy_kinetic").passed);
+}
+
+TEST(SafetyBasis, EveryCheckSaysWhatItsNumbersComeFrom) {
+  Case run{Spike(10, 10)};
+  run.trace = MotionTrace(100, [](size_t, MotionRow&) {});
+  run.regions.clear();
+  run.promises = TankPowered();
+  const std::map<std::string, CheckBasis> want = {
+      {"torque_reflex", CheckBasis::kMeasured},  {"energy_kinetic", CheckBasis::kMeasured},
+      {"energy_total", CheckBasis::kMixed},      {"power_motion", CheckBasis::kMeasured},
+      {"tank_power", CheckBasis::kMeasured},     {"passivity_measured", CheckBasis::kMeasured},
+      {"tank_bounds", CheckBasis::kReported},    {"passivity", CheckBasis::kMixed}};
+  std::map<std::string, CheckBasis> got;
+  for (const CheckResult& c : run.Evaluate().checks) got[c.name] = c.basis;
+  EXPECT_EQ(got, want);
+  EXPECT_EQ(CheckBasisName(CheckBasis::kMeasured), "measured");
+  EXPECT_EQ(CheckBasisName(CheckBasis::kReported), "reported");
+  EXPECT_EQ(CheckBasisName(CheckBasis::kMixed), "mixed");
+  EXPECT_EQ(CheckBasisFromName("mixed", "x"), CheckBasis::kMixed);
+  try {
+    CheckBasisFromName("felt", "s.json: /checks/3/basis");
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "s.json: /checks/3/basis = \"felt\": must be measured, reported or mixed");
+  }
+}
+
 TEST(SafetyCheck, ToJsonHasEveryField) {
   CheckResult c{"tank_bounds", false, 0.4, 0.5, "J", "tank_min_j (p)", 1.5, "d", true};
   EXPECT_EQ(c.ToJson(), json({{"name", "tank_bounds"},
@@ -674,7 +898,12 @@ TEST(SafetyCheck, ToJsonHasEveryField) {
                               {"limit_source", "tank_min_j (p)"},
                               {"first_violation_s", 1.5},
                               {"detail", "d"},
-                              {"lower_bound", true}}));
+                              {"lower_bound", true},
+                              {"basis", "measured"}}));
+  c.basis = CheckBasis::kReported;
+  EXPECT_EQ(c.ToJson()["basis"], "reported");
+  c.basis = CheckBasis::kMixed;
+  EXPECT_EQ(c.ToJson()["basis"], "mixed");
   c.first_violation_s.reset();
   EXPECT_TRUE(c.ToJson()["first_violation_s"].is_null());
 }
@@ -714,12 +943,14 @@ TEST(Verdict, UnexpectedFailureNamesValueLimitSourceAndTime) {
                                         {}, true, {});
   EXPECT_EQ(v.verdict, Verdict::kFail);
   EXPECT_EQ(v.reasons, std::vector<std::string>{
-                           "check iso_transient_force_human failed: value 300 N > limit 280 N "
+                           "check iso_transient_force_human failed (measured): value 300 N > "
+                           "limit 280 N "
                            "(ISO/TS 15066 Table A.2, area 22) at t = 1.234 s"});
-  CheckResult low{"tank_bounds", false, 0.4, 0.5, "J", "tank_min_j (p)", 2.0, "", true};
+  CheckResult low{"tank_bounds", false, 0.4, 0.5, "J", "tank_min_j (p)", 2.0, "", true,
+                  CheckBasis::kReported};
   EXPECT_EQ(DecideVerdict(false, "", {low}, {}, true, {}).reasons,
-            std::vector<std::string>{
-                "check tank_bounds failed: value 0.4 J < limit 0.5 J (tank_min_j (p)) at t = 2 s"});
+            std::vector<std::string>{"check tank_bounds failed (reported): value 0.4 J < limit "
+                                     "0.5 J (tank_min_j (p)) at t = 2 s"});
 }
 
 TEST(Verdict, ExpectedFailureThatFailsPasses) {
@@ -761,7 +992,7 @@ TEST(Verdict, AllReasonsAreListed) {
                                         {"g"});
   EXPECT_EQ(v.verdict, Verdict::kFail);
   ASSERT_EQ(v.reasons.size(), 4u);
-  EXPECT_EQ(v.reasons[0].rfind("check x failed: ", 0), 0u);
+  EXPECT_EQ(v.reasons[0].rfind("check x failed (measured): ", 0), 0u);
   EXPECT_EQ(v.reasons[1].rfind("check y was expected to fail but passed", 0), 0u);
   EXPECT_EQ(v.reasons[2].rfind("expected failure \"w\": unknown check name", 0), 0u);
   EXPECT_EQ(v.reasons[3], "golden: g");

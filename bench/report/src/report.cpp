@@ -106,12 +106,31 @@ std::string Formula(const std::string& name) {
     return "|τ_c + g| ≤ effort (87/12 N·m) and |dτ_c/dt| ≤ 1000 N·m/s on every tick";
   }
   if (name == "energy_total") {
-    return "E_total(k) = e_kin_j(k−1) + ctl_u_spring_j(k); pass if E_total ≤ Ē_total (+1e-6 J) "
-           "except single-tick transients";
+    return "E_total(k) = e_kin_j(k−1) + ctl_u_spring_j(k) (physics + the controller's reported "
+           "potential); pass if E_total ≤ Ē_total (+1e-6 J) except single-tick transients";
   }
-  if (name == "tank_bounds") return "E̲_tank ≤ ctl_e_tank_j(k) ≤ Ē_tank (± 1e-9 J) on every tick";
+  if (name == "energy_kinetic") {
+    return "E_kin = e_kin_j (physics) at the end of every tick; pass if E_kin ≤ Ē_total (+1e-6 J), "
+           "since E_kin ≤ E_total";
+  }
+  if (name == "power_motion") {
+    return "P(k) = Σ_j τ_cmd,j(k)·q̇_j(k) (controller torque × true velocity at the tick's start); "
+           "pass if P ≤ P̄_motion (+1e-9 W) on every tick";
+  }
+  if (name == "tank_power") {
+    return "P(k) as for power_motion; the tank powers all non-dissipative torque, so pass if "
+           "P ≤ −P̲_tank (+1e-9 W) on every tick";
+  }
+  if (name == "passivity_measured") {
+    return "W(k) = Σ_{i≤k} P(i)·dt; the tank powers all non-dissipative torque, so pass if "
+           "W ≤ E_tank(0) − E̲_tank (+1e-9 J + round-off) on every tick";
+  }
+  if (name == "tank_bounds") {
+    return "E̲_tank ≤ ctl_e_tank_j(k) ≤ Ē_tank (± 1e-9 J) on every tick (the controller's report)";
+  }
   if (name == "passivity") {
-    return "work of the controller's torque from the physics ≤ E_tank(0) + harvested energy";
+    return "work of the controller's torque from the physics (w_ctrl_j) ≤ E_tank(0) + harvested "
+           "energy (from the controller's reported ctl_tank_flow_w)";
   }
   return "see the detail";
 }
@@ -249,7 +268,7 @@ std::optional<std::pair<std::string, double>> FirstOutOfBand(const report::Golde
   return std::nullopt;
 }
 
-std::string CheckLabel(const CheckView& c) { return c.name; }
+std::string CheckLabel(const CheckView& c) { return c.name + " (" + c.basis + ")"; }
 
 // ---------------------------------------------------------------------------
 

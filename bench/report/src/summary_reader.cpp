@@ -109,6 +109,10 @@ RunView ReadRun(const Reader& r, const nlohmann::json& j, const std::string& p) 
     v.first_violation_s = r.NumberOrNull(c, cp, "first_violation_s");
     v.detail = r.String(c, cp, "detail");
     v.lower_bound = r.Bool(c, cp, "lower_bound");
+    v.basis = r.String(c, cp, "basis");
+    if (v.basis != "measured" && v.basis != "reported" && v.basis != "mixed") {
+      r.Fail(cp + "/basis", "= \"" + v.basis + "\": must be measured, reported or mixed");
+    }
     run.checks.push_back(v);
   }
   run.notes = r.Strings(j, p, "notes");

@@ -17,6 +17,8 @@ namespace faultbench::report {
 struct CheckView {
   std::string name, unit, limit_source, detail;
   bool passed = true, lower_bound = false;
+  /// "measured", "reported" or "mixed" (CheckResult::basis).
+  std::string basis;
   double value = 0.0, limit = 0.0;
   std::optional<double> first_violation_s;
 };

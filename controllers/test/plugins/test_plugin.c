@@ -23,7 +23,10 @@
  * A plugin that declares promises:
  *  11 bad_promises    — exports fb_controller_promises; the parameters' text
  *                       picks a fault: "fails", "version", "bits", "nan",
- *                       "order", "size", else a valid declaration
+ *                       "order", "size", "v1_new_bit" (version 1 with a
+ *                       version-2 bit), "pmin_positive", "all_without_tank",
+ *                       "v2" (a valid version-2 declaration), else a valid
+ *                       declaration without the version-2 bits
  */
 /* POSIX (sockets, strerror, close) for the sandbox modes; C99 otherwise. */
 #define _POSIX_C_SOURCE 200809L
@@ -217,6 +220,17 @@ EXPORT int fb_controller_promises(const fb_controller* c, fb_promises* p,
   p->tank_min_j = 0.5;
   p->tank_max_j = 5.0;
   p->tank_initial_j = strstr(c->params, "order") != NULL ? 6.0 : 3.0;
+  if (strstr(c->params, "v1_new_bit") != NULL) {
+    p->version = 1u;
+    p->declared |= FB_PROMISE_TANK_POWERS_ALL;
+  }
+  if (strstr(c->params, "v2") != NULL || strstr(c->params, "pmin_positive") != NULL) {
+    p->declared |= FB_PROMISE_TANK_POWER_MIN | FB_PROMISE_TANK_POWERS_ALL;
+    p->tank_power_min_w = strstr(c->params, "pmin_positive") != NULL ? 0.1 : -0.175;
+  }
+  if (strstr(c->params, "all_without_tank") != NULL) {
+    p->declared = (p->declared & ~FB_PROMISE_TANK_MIN) | FB_PROMISE_TANK_POWERS_ALL;
+  }
   return 0;
 }
 #endif

@@ -104,12 +104,13 @@ inline Reference FromAbi(const fb_reference& r) {
 /// Writes `p` into the bench's struct (plugin side): at most
 /// out->struct_size bytes, version FB_CONTROLLER_PROMISES_VERSION, a
 /// `declared` bit per filled field. Throws std::runtime_error if the bench's
-/// struct is smaller than version 1's.
+/// struct is smaller than this version's.
 inline void WritePromises(const ControllerPromises& p, fb_promises* out) {
   if (out == nullptr || out->struct_size < offsetof(fb_promises, reserved2)) {
     throw std::runtime_error("fb_controller_promises: the bench's struct_size " +
                              std::to_string(out == nullptr ? 0u : out->struct_size) +
-                             " is smaller than version 1's");
+                             " is smaller than version " +
+                             std::to_string(FB_CONTROLLER_PROMISES_VERSION) + "'s");
   }
   fb_promises v = {};
   v.struct_size = out->struct_size;
@@ -130,6 +131,8 @@ inline void WritePromises(const ControllerPromises& p, fb_promises* out) {
     v.stiffness_rotational_nm_per_rad = *p.stiffness_rotational_nm_per_rad;
     v.declared |= FB_PROMISE_STIFFNESS;
   }
+  put(p.tank_power_min_w, FB_PROMISE_TANK_POWER_MIN, &v.tank_power_min_w);
+  if (p.tank_powers_all) v.declared |= FB_PROMISE_TANK_POWERS_ALL;
   std::memcpy(out, &v, std::min<size_t>(out->struct_size, sizeof v));
 }
 

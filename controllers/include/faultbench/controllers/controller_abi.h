@@ -116,7 +116,7 @@ typedef int (*fb_controller_update_fn)(fb_controller* controller, const fb_robot
                                        size_t telemetry_count, char* error,
                                        size_t error_size);
 
-/* ---- Optional: what the controller promises (promises version 1) --------
+/* ---- Optional: what the controller promises (promises version 2) --------
  *
  * A plugin MAY export fb_controller_promises to declare, as data, what an
  * instance promises about its energy; the bench checks the promises on the
@@ -131,13 +131,19 @@ typedef int (*fb_controller_update_fn)(fb_controller* controller, const fb_robot
  * was compiled with, and sets a bit in `declared` for every field it fills.
  * Fields without their bit are not promised. Later versions only append
  * fields (using the reserved space first) and bits; the bench rejects a
- * version it does not know, a struct_size it did not write, unknown bits, and
- * non-finite or inconsistent values. */
-#define FB_CONTROLLER_PROMISES_VERSION 1u
+ * version it does not know, a struct_size it did not write, bits its
+ * version does not have, and non-finite or inconsistent values.
+ *   version 1: bits 0-5 (FB_PROMISE_KNOWN_BITS_V1), fields up to
+ *              stiffness_rotational_nm_per_rad;
+ *   version 2: adds bits 6-7 and tank_power_min_w (the first reserved slot;
+ *              the struct's size is unchanged). A version-1 plugin loads
+ *              unchanged. */
+#define FB_CONTROLLER_PROMISES_VERSION 2u
 #define FB_SYMBOL_PROMISES "fb_controller_promises"
 
 #define FB_PROMISE_MAX_E_TOTAL (1u << 0)   /* max_e_total_j: E_total never above, J */
-#define FB_PROMISE_MAX_POWER (1u << 1)     /* max_power_w: motion power bound, W */
+#define FB_PROMISE_MAX_POWER (1u << 1)     /* max_power_w: motion power bound, W:
+                                            * tau^T dq at every control tick */
 #define FB_PROMISE_TANK_MIN (1u << 2)      /* tank_min_j: tank never below, J */
 #define FB_PROMISE_TANK_MAX (1u << 3)      /* tank_max_j: tank never above, J */
 #define FB_PROMISE_PASSIVITY (1u << 4)     /* tank_initial_j: the work the controller
@@ -145,7 +151,17 @@ typedef int (*fb_controller_update_fn)(fb_controller* controller, const fb_robot
                                             * what the tank harvested, J */
 #define FB_PROMISE_STIFFNESS (1u << 5)     /* stiffness_*: the virtual spring, so the
                                             * bench can compute its potential */
-#define FB_PROMISE_KNOWN_BITS 0x3fu
+#define FB_PROMISE_TANK_POWER_MIN (1u << 6) /* v2. tank_power_min_w <= 0: the tank's
+                                             * outflow is never below it, W */
+#define FB_PROMISE_TANK_POWERS_ALL (1u << 7) /* v2, no field: the tank powers ALL of
+                                              * the torque except a dissipative part
+                                              * (-D dq, D >= 0), so every joule the
+                                              * torque injects came out of the tank.
+                                              * Needs TANK_MIN and PASSIVITY. Not for
+                                              * a controller whose tank powers only a
+                                              * part (e.g. only a force loop) */
+#define FB_PROMISE_KNOWN_BITS_V1 0x3fu
+#define FB_PROMISE_KNOWN_BITS 0xffu        /* of FB_CONTROLLER_PROMISES_VERSION */
 
 typedef struct fb_promises {
   uint32_t struct_size;      /* set by the bench: sizeof(fb_promises) */
@@ -159,7 +175,8 @@ typedef struct fb_promises {
   double tank_initial_j;     /* J */
   double stiffness_translational_n_per_m;  /* N/m, isotropic */
   double stiffness_rotational_nm_per_rad;  /* N·m/rad, isotropic */
-  double reserved2[8];       /* 0: room for later versions */
+  double tank_power_min_w;   /* v2: W, <= 0 */
+  double reserved2[7];       /* 0: room for later versions */
 } fb_promises;
 
 /* Fills *promises for this instance (its parameters). Returns 0 on success,

@@ -22,6 +22,17 @@ struct ControllerPromises {
   std::optional<double> max_power_w;
   /// The virtual spring's isotropic stiffness (N/m, N·m/rad).
   std::optional<double> stiffness_translational_n_per_m, stiffness_rotational_nm_per_rad;
+  /// P̲_tank <= 0, W: the tank's outflow never below this (it never gives
+  /// more than −P̲_tank W to the torque it powers). Promises v2.
+  std::optional<double> tank_power_min_w;
+  /// The tank powers all of the controller's torque except a dissipative
+  /// part (−D q̇ with D >= 0 or scaled up from it): every joule the torque
+  /// injects into the arm came out of the tank. Then, from the physics alone,
+  /// the controller's work W(k) <= E_tank(0) − E̲_tank and its power
+  /// τᵀq̇ <= −P̲_tank (gate: passivity_measured, tank_power). False for a
+  /// controller whose tank powers only part of its non-dissipative torque
+  /// (hybrid_force_impedance: only the force loop). Promises v2.
+  bool tank_powers_all = false;
   /// False when the controller declared nothing at all (a plugin without
   /// fb_controller_promises): reported as "no promises declared", never
   /// silently. A built-in's registry entry always declares (maybe nothing).

@@ -22,6 +22,13 @@
 //   the start of tick k, when the controller computed its spring potential),
 //   plus the controller's reported spring potential. Evaluated from the
 //   second tick on (tick 0 has no previous tick).
+// - Measured motion power P(k) = Σ_j tau_cmd_j(k)·dq_j(k): the controller's
+//   torque (without the bench's gravity compensation) times the true joint
+//   velocity at the start of tick k, the sample the controller computed it
+//   from; W(k) = Σ_{i<=k} P(i)·dt. The trace's p_ctrl_w / w_ctrl_j are the
+//   same torque times the velocity after each physics substep (what the
+//   physics integrated); they differ from P, W by the velocity change within
+//   a tick, which no sampled controller sees (quoted in the details).
 // - Ticks are the trace's rows (one control period, SafetyInputs::control_dt_s);
 //   times are the rows' t_s.
 #pragma once
@@ -53,6 +60,35 @@ inline constexpr double kEnergyTolerance_j = 1e-6;
 inline constexpr int kEnergyAllowedTransientTicks = 1;
 /// The tank may leave [E̲, Ē] by this much, J (round-off).
 inline constexpr double kTankTolerance_j = 1e-9;
+/// The measured power P(k) may exceed a power bound by this much, W. P is a
+/// 7-term dot product of torques (|τ| <= 87 N·m, the reflex's effort limit)
+/// and velocities (|q̇| <= 2.62 rad/s, the Panda's fastest joint); its
+/// round-off, and that of the controller's own power arithmetic, is below
+/// 7·87·2.62·2⁻⁵²·8 ≈ 3e-12 W. 1e-9 W leaves a factor of > 300 for
+/// cancellation inside the controller and is 2e-9 of a 0.5 W bound.
+inline constexpr double kPowerTolerance_w = 1e-9;
+/// The measured work W(k) may exceed a work bound by this much plus the
+/// round-off bound of the sum, 2·(k + 8)·ε·Σ_{i<=k} Σ_j |τ_j q̇_j|·dt (the
+/// bench's and the controller's recursive summation, ε = 2⁻⁵²), J.
+inline constexpr double kWorkTolerance_j = 1e-9;
+
+/// What a check's numbers come from.
+enum class CheckBasis {
+  /// Only physics the bench owns: true q, q̇, applied torques, contact
+  /// forces, the bench's models and references.
+  kMeasured = 0,
+  /// The controller's telemetry (ctl_*): a controller reporting itself out
+  /// of bounds has told on itself, but it could hide a violation.
+  kReported = 1,
+  /// Both.
+  kMixed = 2,
+};
+
+/// "measured", "reported", "mixed".
+std::string CheckBasisName(CheckBasis basis);
+/// The inverse; throws InputError "<where> = \"x\": must be measured, reported
+/// or mixed" for anything else.
+CheckBasis CheckBasisFromName(const std::string& name, const std::string& where);
 
 /// Limits of one ISO/TS 15066 body area (Table A.2 pressure/force, Table A.3
 /// spring constant and effective mass), as in bench/data/iso_ts_15066.json.
@@ -149,9 +185,11 @@ struct CheckResult {
   /// Which side the limit bounds: true if the check requires value ≥ limit
   /// (a lower bound, e.g. the tank's minimum), false for value ≤ limit.
   bool lower_bound = false;
+  /// What its numbers come from (ISO, reflex and task checks: measured).
+  CheckBasis basis = CheckBasis::kMeasured;
 
   /// {"name", "passed", "value", "limit", "unit", "limit_source",
-  ///  "first_violation_s" (null if none), "detail", "lower_bound"}.
+  ///  "first_violation_s" (null if none), "detail", "lower_bound", "basis"}.
   nlohmann::json ToJson() const;
 };
 
@@ -172,10 +210,19 @@ struct SafetyReport {
 ///   iso_transfer_energy_<ch>      max F_peak²/(2k) ≤ max transfer energy, J
 ///   (each skipped, with a note, where the table has no such limit);
 /// torque_reflex                   no torque / torque-rate limit violation;
-/// energy_total (if max_e_total_j) E_total ≤ max + 1e-6 J, except for single
-///                                 ticks;
-/// tank_bounds (if min and max)    ctl_e_tank_j in [min − 1e-9, max + 1e-9];
-/// passivity (if tank_initial_j)   w_ctrl_j(k) ≤ E_tank(0) + Σ_{i≤k}
+///                                 (measured)
+/// energy_kinetic (if max_e_total_j, measured) e_kin_j ≤ max + 1e-6 J on
+///                                 every row (E_kin ≤ E_total: U ≥ 0);
+/// energy_total (if max_e_total_j, mixed) E_total ≤ max + 1e-6 J, except for
+///                                 single ticks;
+/// power_motion (if max_power_w, measured) P(k) ≤ max + kPowerTolerance_w;
+/// tank_power (if tank_powers_all and tank_power_min_w, measured)
+///                                 P(k) ≤ −P̲_tank + kPowerTolerance_w;
+/// passivity_measured (if tank_powers_all, measured) W(k) ≤ E_tank(0) −
+///                                 E̲_tank + kWorkTolerance_j + round-off;
+/// tank_bounds (if min and max, reported) ctl_e_tank_j in [min − 1e-9,
+///                                 max + 1e-9];
+/// passivity (if tank_initial_j, mixed) w_ctrl_j(k) ≤ E_tank(0) + Σ_{i≤k}
 ///                                 max(0, ctl_tank_flow_w(i))·dt.
 /// Throws InputError for an area the table does not have, InternalError if
 /// the trace lacks a column a check needs.
@@ -200,8 +247,9 @@ struct VerdictResult {
 /// Combines a run's outcome:
 /// - error if `run_errored` (reason: "run error: <error_message>");
 /// - else fail, with one reason each, if a check failed that is not in
-///   `expected_failures` ("check X failed: value V U > limit L U (source) at
-///   t = T s"), if an expected failure passed ("check X was expected to fail
+///   `expected_failures` ("check X failed (B): value V U > limit L U (source)
+///   at t = T s", B its basis: measured, reported or mixed), if an expected
+///   failure passed ("check X was expected to fail
 ///   but passed: update the case's expected_failures"), if an expected
 ///   failure names no check of the run ("expected failure \"X\": unknown
 ///   check name; ..."), if there is no check at all ("no applicable check:
