@@ -1,7 +1,7 @@
 // The gate, mutation-tested: mutants of the example plugin
 // (controllers/test/mutants) run paper_protocol (contact loss, then a push:
 // the energy scaling and the tank are active; on nominal lambda_one and
-// tank_bypass are equivalent mutants) through the faultbench
+// tank_bypass are equivalent mutants: the tank never limits there) through the faultbench
 // program, each copied under the example plugin's file name so the example's
 // blessed golden applies. For each mutant the test prints and asserts the
 // verdict and the mechanism: the checks alone (failed checks, nondeterminism)
@@ -26,6 +26,7 @@ namespace fs = std::filesystem;
 struct Outcome {
   std::string verdict;
   std::vector<std::string> failed_checks;  // checks alone
+  std::vector<std::string> failed_measured;  // those of basis "measured"
   bool nondeterministic = false;
   bool golden_failed = false;
 };
@@ -46,7 +47,10 @@ Outcome RunPlugin(const fs::path& dir, const fs::path& plugin, const std::string
   Outcome o;
   o.verdict = run.at("verdict");
   for (const auto& c : run.at("checks")) {
-    if (!c.at("passed").get<bool>()) o.failed_checks.push_back(c.at("name"));
+    if (!c.at("passed").get<bool>()) {
+      o.failed_checks.push_back(c.at("name"));
+      if (c.at("basis") == "measured") o.failed_measured.push_back(c.at("name"));
+    }
   }
   for (const auto& reason : run.at("reasons")) {
     const std::string text = reason;
@@ -100,7 +104,22 @@ TEST(Mutation, EveryMutantIsFailedAndTheMechanismIsTheExpectedOne) {
   EXPECT_TRUE(Has(got["inert"].failed_checks, "task_")) << Join(got["inert"].failed_checks);
   EXPECT_TRUE(Has(got["lambda_one"].failed_checks, "energy_total"));
   EXPECT_TRUE(Has(got["damping_flip"].failed_checks, "torque_reflex"));
-  // Caught by the golden only (no promise check fails for them: a known gap).
+  // Energy-violating mutants fail promise checks from the physics alone
+  // (measured, no telemetry, no golden). tank_bypass: P = 0.202 W > -P_tank_min
+  // = 0.175 W at t = 15.619 s (gamma = 1 where the tank would scale), later
+  // 0.554 W > P_motion max 0.5 W. damping_zero: 0.1769 W > 0.175 W at t =
+  // 15.617 s, the torque-rate limiter's correction of an undamped torque.
+  // (bench/README.md, "Mutation test").
+  for (const char* m : {"tank_bypass", "damping_zero"}) {
+    EXPECT_TRUE(Has(got[m].failed_measured, "tank_power")) << m << ": " << Join(got[m].failed_checks);
+  }
+  EXPECT_TRUE(Has(got["tank_bypass"].failed_measured, "power_motion"));
+  EXPECT_TRUE(Has(got["lambda_one"].failed_measured, "power_motion"));
+  // Caught by the golden only (no promise check fails for them: a known gap;
+  // the example promises no stiffness-dependent bound the physics could break).
+  for (const char* m : {"stiffness_x110", "stiffness_x200"}) {
+    EXPECT_TRUE(got[m].failed_checks.empty()) << m << ": " << Join(got[m].failed_checks);
+  }
   for (const char* m : {"stiffness_x110", "stiffness_x200", "damping_zero", "tank_bypass"}) {
     EXPECT_TRUE(got[m].golden_failed) << m;
   }

@@ -63,7 +63,8 @@ nlohmann::json Check(const std::string& name, bool passed, double value, double 
                      const std::string& unit, nlohmann::json first) {
   return {{"name", name},   {"passed", passed}, {"value", value}, {"limit", limit},
           {"unit", unit},   {"limit_source", "ISO/TS 15066 Table A.2, area 22 (Hands and fingers: Palm, dominant)"},
-          {"first_violation_s", first}, {"detail", "max at t = 1.234 s"}, {"lower_bound", false}};
+          {"first_violation_s", first}, {"detail", "max at t = 1.234 s"}, {"lower_bound", false},
+          {"basis", "measured"}};
 }
 
 // Writes a finished output folder with one run human_push/ctrl that fails
@@ -226,6 +227,8 @@ TEST(Report, AFailingRunShowsItsDecidingWindowAndFirstOutOfBandSignal) {
   EXPECT_NE(html.find("class=\"plot-golden\" data-signal=\"f_human_peak\""), std::string::npos);
   EXPECT_NE(html.find("first out of band t = 1.225 s"), std::string::npos);
   EXPECT_NE(html.find("<tr class=\"run\" data-run=\"human_push/ctrl\">"), std::string::npos);
+  // The calculation trace names each check with its basis.
+  EXPECT_NE(html.find("<tr><td>iso_transient_force_human (measured)</td>"), std::string::npos);
   EXPECT_EQ(html.find("<script"), std::string::npos);
   EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org/2000/svg"));  // no other URL
   const std::string md = ReadAll(r.markdown);
@@ -285,6 +288,17 @@ TEST(SummaryReader, AMissingFieldNamesFileAndPointer) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), (f.out / "summary.json").string() +
                                          ": /runs/0/checks/1/limit = \"140\": must be a number");
+  }
+  s["runs"][0]["checks"][1]["limit"] = 140;
+  s["runs"][0]["checks"][1]["basis"] = "guessed";
+  WriteAll(f.out / "summary.json", s.dump());
+  try {
+    f.Render();
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              (f.out / "summary.json").string() +
+                  ": /runs/0/checks/1/basis = \"guessed\": must be measured, reported or mixed");
   }
 }
 
