@@ -217,6 +217,12 @@ TEST(PluginPromises, BadDeclarationsAreInputErrorsNamingThePlugin) {
   EXPECT_TRUE(v2.tank_powers_all);
   EXPECT_EQ(v2.tank_power_min_w, -0.175);
   EXPECT_EQ(v2.declared_by, std::string(FB_TEST_PLUGIN_BAD_PROMISES) + ": fb_controller_promises v2");
+  // A plugin built against version 1 still loads, with its version-1 promises.
+  const ControllerPromises v1 = PluginPromises(FB_TEST_PLUGIN_BAD_PROMISES, {{"fault", "v1_ok"}}, "t");
+  EXPECT_EQ(v1.declared_by, std::string(FB_TEST_PLUGIN_BAD_PROMISES) + ": fb_controller_promises v1");
+  EXPECT_EQ(v1.max_e_total_j, 0.7);
+  EXPECT_EQ(v1.tank_initial_j, 3.0);
+  EXPECT_FALSE(v1.tank_powers_all);
   EXPECT_FALSE(ok.tank_powers_all);
   EXPECT_FALSE(ok.tank_power_min_w);
   EXPECT_EQ(PromiseErrorOf("version"),

@@ -23,7 +23,8 @@
  * A plugin that declares promises:
  *  11 bad_promises    — exports fb_controller_promises; the parameters' text
  *                       picks a fault: "fails", "version", "bits", "nan",
- *                       "order", "size", "v1_new_bit" (version 1 with a
+ *                       "order", "size", "v1_ok" (a valid version-1
+ *                       declaration), "v1_new_bit" (version 1 with a
  *                       version-2 bit), "pmin_positive", "all_without_tank",
  *                       "v2" (a valid version-2 declaration), else a valid
  *                       declaration without the version-2 bits
@@ -220,6 +221,7 @@ EXPORT int fb_controller_promises(const fb_controller* c, fb_promises* p,
   p->tank_min_j = 0.5;
   p->tank_max_j = 5.0;
   p->tank_initial_j = strstr(c->params, "order") != NULL ? 6.0 : 3.0;
+  if (strstr(c->params, "v1_ok") != NULL) p->version = 1u;
   if (strstr(c->params, "v1_new_bit") != NULL) {
     p->version = 1u;
     p->declared |= FB_PROMISE_TANK_POWERS_ALL;
