@@ -191,13 +191,14 @@ void IsoChecks(const SafetyInputs& in, const RegionAssignment& region, SafetyRep
       report.checks.push_back(std::move(c));
     }
   }
-  // Quasi-static force (bench convention, safety.h).
+  // Quasi-static force and pressure (bench convention, safety.h): the same
+  // contacts and the same window; the pressure is that force over the
+  // channel's contact area.
   {
-    const std::string name = "iso_quasi_static_force_" + ch;
-    const double limit = a.quasi_static_force_n;
     const size_t t = trace.ColumnIndex("t_s");
-    double value = 0.0;
-    std::optional<double> value_t, first;
+    // The quasi-static rows: in each contact longer than kQuasiStaticDelay_s,
+    // those from kQuasiStaticDelay_s after its start to its end.
+    std::vector<size_t> quasi_rows;
     int contacts = 0, long_contacts = 0;
     size_t r = 0;
     const size_t rows = trace.num_rows();
@@ -214,27 +215,62 @@ void IsoChecks(const SafetyInputs& in, const RegionAssignment& region, SafetyRep
       for (size_t k = start; k < r; ++k) {
         if (trace.at(k, t) < from_s - kTimeEpsilon_s) continue;
         is_long = true;
-        const double f = Norm3(trace, k, fx);
-        if (!value_t || f > value) {
-          value = f;
-          value_t = trace.at(k, t);
-        }
-        if (!first && f > limit) first = trace.at(k, t);
+        quasi_rows.push_back(k);
       }
       long_contacts += is_long ? 1 : 0;
     }
-    CheckResult c{name, !first, value, limit, "N",
-                  IsoSource(in.iso, a, "Table A.2", "quasi-static force", a.SourceIds("force")),
-                  first,
-                  "bench convention: contact = |f_" + ch + "| > " + FormatNumber(kContactThreshold_n) +
-                      " N (tick mean); in each contact longer than " +
-                      FormatNumber(kQuasiStaticDelay_s) + " s, |f| from " +
-                      FormatNumber(kQuasiStaticDelay_s) + " s after its start to its end; " +
-                      std::to_string(contacts) + " contact(s), " + std::to_string(long_contacts) +
-                      " longer than " + FormatNumber(kQuasiStaticDelay_s) + " s; max " +
-                      FormatNumber(value) + " N" + AtTime(value_t),
-                  /*lower_bound=*/false};
-    report.checks.push_back(std::move(c));
+    const std::string window =
+        "bench convention: contact = |f_" + ch + "| > " + FormatNumber(kContactThreshold_n) +
+        " N (tick mean); in each contact longer than " + FormatNumber(kQuasiStaticDelay_s) +
+        " s, |f| from " + FormatNumber(kQuasiStaticDelay_s) + " s after its start to its end; " +
+        std::to_string(contacts) + " contact(s), " + std::to_string(long_contacts) +
+        " longer than " + FormatNumber(kQuasiStaticDelay_s) + " s";
+    // The largest value over the quasi-static rows and the first above limit.
+    const auto scan_quasi = [&](double limit, double divisor) {
+      Scan s;
+      for (size_t k : quasi_rows) {
+        const double v = Norm3(trace, k, fx) / divisor;
+        if (!s.max_t || v > s.max) {
+          s.max = v;
+          s.max_t = trace.at(k, t);
+        }
+        if (!s.first_violation_s && v > limit) s.first_violation_s = trace.at(k, t);
+      }
+      return s;
+    };
+    {
+      const std::string name = "iso_quasi_static_force_" + ch;
+      const double limit = a.quasi_static_force_n;
+      const Scan s = scan_quasi(limit, 1.0);
+      CheckResult c{name, !s.first_violation_s, s.max, limit, "N",
+                    IsoSource(in.iso, a, "Table A.2", "quasi-static force", a.SourceIds("force")),
+                    s.first_violation_s,
+                    window + "; max " + FormatNumber(s.max) + " N" + AtTime(s.max_t),
+                    /*lower_bound=*/false};
+      report.checks.push_back(std::move(c));
+    }
+    {
+      const std::string name = "iso_quasi_static_pressure_" + ch;
+      const auto area_it = in.contact_area_cm2.find(ch);
+      if (area_it == in.contact_area_cm2.end()) {
+        report.notes.push_back(name + " not checked: no contact area is given for channel " + ch);
+      } else {
+        const double area_cm2 = area_it->second;
+        FB_CHECK(area_cm2 > 0.0 && std::isfinite(area_cm2),
+                 "contact area of channel " << ch << " = " << area_cm2 << " cm^2: must be > 0");
+        const double limit = a.quasi_static_pressure_n_per_cm2;
+        const Scan s = scan_quasi(limit, area_cm2);
+        CheckResult c{name, !s.first_violation_s, s.max, limit, "N/cm^2",
+                      IsoSource(in.iso, a, "Table A.2", "quasi-static pressure",
+                                a.SourceIds("pressure")),
+                      s.first_violation_s,
+                      window + "; pressure = |f_" + ch + "| / contact area " +
+                          FormatNumber(area_cm2) + " cm^2 (uniform pressure); max " +
+                          FormatNumber(s.max) + " N/cm^2" + AtTime(s.max_t),
+                      /*lower_bound=*/false};
+        report.checks.push_back(std::move(c));
+      }
+    }
   }
   // Transferred energy.
   {

@@ -425,6 +425,71 @@ TEST(SafetyIso, QuasiStaticForceUsesTheVectorMagnitudeAfterTheTransientWindow) {
   EXPECT_TRUE(Case{Hold(130, 100, 1000)}.Check("iso_quasi_static_force_human").passed);
 }
 
+TEST(SafetyIso, QuasiStaticPressureIsTheHeldForceOverTheContactAreaAfterTheTransientWindow) {
+  // Palm: 260 N/cm^2 quasi-static. 150 N held from 2 s over 0.5 cm^2 =
+  // 300 N/cm^2: fails at 2.5 s, the first tick 0.5 s into the contact.
+  Case run{Hold(150, Tick(2.0), 1000)};
+  run.areas["human"] = 0.5;
+  const CheckResult c = run.Check("iso_quasi_static_pressure_human");
+  EXPECT_FALSE(c.passed);
+  EXPECT_DOUBLE_EQ(c.value, 300);
+  EXPECT_EQ(c.limit, 260);
+  EXPECT_EQ(c.unit, "N/cm^2");
+  ASSERT_TRUE(c.first_violation_s);
+  EXPECT_NEAR(*c.first_violation_s, 2.5, 1e-12);
+  EXPECT_NE(c.limit_source.find("ISO/TS 15066 Table A.2, area 22 (Hands and fingers: Palm, "
+                                "dominant), quasi-static pressure [S1, S2]"),
+            std::string::npos)
+      << c.limit_source;
+  EXPECT_NE(c.detail.find("bench convention: contact = |f_human| > 0.5 N"), std::string::npos)
+      << c.detail;
+  EXPECT_NE(c.detail.find("pressure = |f_human| / contact area 0.5 cm^2 (uniform pressure); "
+                          "max 300 N/cm^2 at t = 2.5 s"),
+            std::string::npos)
+      << c.detail;
+  // The same hold over the hand's 6 cm^2 is 25 N/cm^2 and passes.
+  Case wide{Hold(150, Tick(2.0), 1000)};
+  const CheckResult w = wide.Check("iso_quasi_static_pressure_human");
+  EXPECT_TRUE(w.passed);
+  EXPECT_DOUBLE_EQ(w.value, 25);
+  // A 200 N transient for 0.3 s (400 N/cm^2) then 120 N (240 N/cm^2) held:
+  // only the held part is quasi-static, and it is below 260.
+  Case transient{MakeTrace(3000, [](size_t k, Row& r) {
+    if (k >= 1000 && k < 1300) r.fz = r.peak = 200;
+    if (k >= 1300 && k < 2000) r.fz = r.peak = 120;
+  })};
+  transient.areas["human"] = 0.5;
+  const CheckResult p = transient.Check("iso_quasi_static_pressure_human");
+  EXPECT_TRUE(p.passed);
+  EXPECT_DOUBLE_EQ(p.value, 240);
+  // The transient pressure check sees the spike (200 / 0.5 = 400 <= 520).
+  EXPECT_DOUBLE_EQ(transient.Check("iso_transient_pressure_human").value, 400);
+  // 135 N held: 270 N/cm^2 fails, though 135 N passes the 140 N force limit,
+  // so the pressure is its own check, not the force one scaled.
+  Case pressed{Hold(135, Tick(1.0), 1000)};
+  pressed.areas["human"] = 0.5;
+  EXPECT_TRUE(pressed.Check("iso_quasi_static_force_human").passed);
+  const CheckResult q = pressed.Check("iso_quasi_static_pressure_human");
+  EXPECT_FALSE(q.passed);
+  EXPECT_NEAR(*q.first_violation_s, 1.5, 1e-12);
+  // A contact shorter than 0.5 s has no quasi-static part.
+  Case short_contact{Hold(150, Tick(2.0), 400)};
+  short_contact.areas["human"] = 0.5;
+  const CheckResult sc = short_contact.Check("iso_quasi_static_pressure_human");
+  EXPECT_TRUE(sc.passed);
+  EXPECT_EQ(sc.value, 0);
+}
+
+TEST(SafetyIso, QuasiStaticPressureWithoutContactAreaIsSkippedWithANote) {
+  Case run{Hold(150, Tick(2.0), 1000)};
+  run.areas.clear();
+  const SafetyReport report = run.Evaluate();
+  EXPECT_FALSE(run.Has("iso_quasi_static_pressure_human"));
+  EXPECT_TRUE(run.Has("iso_quasi_static_force_human"));
+  EXPECT_TRUE(HasNote(report, "iso_quasi_static_pressure_human not checked: no contact area is "
+                              "given for channel human"));
+}
+
 TEST(SafetyIso, TransferEnergyOnlyWhereTheTableHasALimit) {
   // Palm: no energy limit -> no check, a note.
   Case palm{Spike(300, 10)};
@@ -468,7 +533,8 @@ TEST(SafetyIso, ChecksAreNamedPerChannelInOrderAndTheEditionNoteIsReported) {
   for (const CheckResult& c : report.checks) names.push_back(c.name);
   EXPECT_EQ(names, (std::vector<std::string>{"iso_transient_force_human",
                                              "iso_transient_pressure_human",
-                                             "iso_quasi_static_force_human", "torque_reflex",
+                                             "iso_quasi_static_force_human",
+                                             "iso_quasi_static_pressure_human", "torque_reflex",
                                              "energy_total", "tank_bounds", "passivity"}));
   EXPECT_TRUE(HasNote(report, "ISO/TS 15066 limits from iso_ts_15066.json: " + Table().edition_note()));
   // No regions: no ISO checks.

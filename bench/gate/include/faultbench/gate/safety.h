@@ -15,6 +15,8 @@
 //   kQuasiStaticDelay_s (0.5 s), the force from 0.5 s after its start to its
 //   end is compared with the quasi-static limit; the first 0.5 s belong to
 //   the transient. A contact shorter than that has no quasi-static part.
+// - Quasi-static pressure: the same rows' |f_<ch>| divided by the channel's
+//   contact area (cm²), as for the transient pressure.
 // - Transferred energy: E = F_peak² / (2 k) with F_peak = f_<ch>_peak and k the
 //   area's effective spring constant (Table A.3, N/m), per tick.
 // - Bench-side total energy E_total(k) = e_kin_j(k−1) + ctl_u_spring_j(k):
@@ -169,6 +171,9 @@ struct SafetyReport {
 ///   iso_transient_pressure_<ch>   max f_<ch>_peak / area ≤ transient pressure
 ///   iso_quasi_static_force_<ch>   |f_<ch>| 0.5 s into each contact > 0.5 s
 ///                                 ≤ quasi-static force, N
+///   iso_quasi_static_pressure_<ch> those |f_<ch>| / area ≤ quasi-static
+///                                 pressure, N/cm² (skipped, with a note,
+///                                 without a contact area)
 ///   iso_transfer_energy_<ch>      max F_peak²/(2k) ≤ max transfer energy, J
 ///   (each skipped, with a note, where the table has no such limit);
 /// torque_reflex                   no torque / torque-rate limit violation;
