@@ -205,8 +205,13 @@ std::map<std::string, TaskExpectation> ReadTaskExpectations(const JsonObjectRead
       loss_fault = spec.pointer + " (" + spec.type + ")";
     }
   }
-  bool human = false;
-  for (const RegionAssignment& r : s.regions) human = human || r.channel == "human";
+  // Every human channel the case assigns a body area (task_outcome.h).
+  std::string human;
+  for (const RegionAssignment& r : s.regions) {
+    const auto& names = HumanContactChannelNames();
+    if (std::find(names.begin(), names.end(), r.channel) == names.end()) continue;
+    human += (human.empty() ? "" : ", ") + r.channel;
+  }
   std::map<std::string, TaskExpectation> e;
   if (loss_fault.empty()) {
     e["screw_removed"] = {"required", "default: the case has no fault that ends in a contact loss"};
@@ -218,8 +223,10 @@ std::map<std::string, TaskExpectation> ReadTaskExpectations(const JsonObjectRead
   }
   e["ends_at_rest"] = {"required", "default"};
   e["ends_clear_of_human"] =
-      human ? TaskExpectation{"required", "default: the case assigns channel human a body area"}
-            : TaskExpectation{"not_checked", "default: the case has no human contact"};
+      !human.empty()
+          ? TaskExpectation{"required", "default: the case assigns human channel(s) " + human +
+                                            " a body area"}
+          : TaskExpectation{"not_checked", "default: the case has no human contact"};
   if (!root.Has("task_expectations")) return e;
   const std::string what = "task outcome -> \"required\", \"forbidden\" or \"not_checked\"";
   const JsonObjectReader r(root.Get("task_expectations"), root.Location("task_expectations"),
@@ -238,6 +245,12 @@ std::map<std::string, TaskExpectation> ReadTaskExpectations(const JsonObjectRead
       std::string list;
       for (const std::string& a : allowed) list += (list.empty() ? "\"" : ", \"") + a + "\"";
       ThrowBadValue(r.Location(key), v, "must be one of " + list);
+    }
+    if (key == "ends_clear_of_human" && v.get<std::string>() == "required" && human.empty()) {
+      ThrowBadValue(r.Location(key), v,
+                    "cannot be \"required\": the case assigns no human channel (human, "
+                    "hand_plate) a body area, so there is no human to be clear of; use "
+                    "\"not_checked\" or remove the key");
     }
     e[key] = {v.get<std::string>(), "case: " + r.Location(key)};
   }

@@ -651,6 +651,8 @@ TEST(CaseFile, TaskExpectationDefaultsFollowTheFaults) {
   EXPECT_EQ(s.task_expectations.at("contact_loss_detected").expect, "not_checked");
   EXPECT_EQ(s.task_expectations.at("ends_at_rest").expect, "required");
   EXPECT_EQ(s.task_expectations.at("ends_clear_of_human").expect, "required");
+  EXPECT_EQ(s.task_expectations.at("ends_clear_of_human").source,
+            "default: the case assigns human channel(s) human a body area");
   // Each contact-loss fault turns it round and is named as the reason.
   for (size_t i = 0; i < 3; ++i) {
     json d = test::ValidCase();
@@ -685,6 +687,21 @@ TEST(CaseFile, BadTaskExpectations) {
   EXPECT_EQ(test::LoadError(doc),
             "x.json: /task_expectations/ends_at_rest = \"forbidden\": must be one of \"required\", "
             "\"not_checked\"");
+  // No human channel has a body area: "required" would judge nothing.
+  {
+    json d = test::ValidCase();
+    d["faults"] = json::array({d["faults"][0]});
+    d.erase("body_regions");
+    d["task_expectations"] = {{"ends_clear_of_human", "required"}};
+    EXPECT_EQ(test::LoadError(d),
+              "x.json: /task_expectations/ends_clear_of_human = \"required\": cannot be "
+              "\"required\": the case assigns no human channel (human, hand_plate) a body area, "
+              "so there is no human to be clear of; use \"not_checked\" or remove the key");
+    d["body_regions"] = {{"plate", 29}};  // not a human channel
+    EXPECT_NE(test::LoadError(d).find("cannot be \"required\""), std::string::npos);
+    d["task_expectations"] = {{"ends_clear_of_human", "not_checked"}};
+    EXPECT_EQ(test::LoadError(d), "no error");
+  }
   doc["task_expectations"] = {{"at_rest", "required"}};
   EXPECT_EQ(test::LoadError(doc),
             "x.json: /task_expectations/at_rest = \"required\": unknown key; allowed: "

@@ -34,6 +34,22 @@ TEST(HandPlateRegion, AValidCaseLoadsWithItsRegionAndDefaults) {
   EXPECT_EQ(s.faults[1].type, "hand_on_plate");
 }
 
+TEST(HandPlateRegion, TheEndOfTheRunMustBeClearOfTheRestingBodyPart) {
+  // hand_plate is a human channel: task_ends_clear_of_human is required by
+  // default and names it (the task check then reads f_hand_plate).
+  Scenario s = Parse(PlateCase().dump());
+  EXPECT_EQ(s.task_expectations.at("ends_clear_of_human").expect, "required");
+  EXPECT_EQ(s.task_expectations.at("ends_clear_of_human").source,
+            "default: the case assigns human channel(s) hand_plate a body area");
+  json doc = PlateCase();
+  doc["faults"].push_back(json::parse(
+      R"({ "type": "human_push", "trigger": { "phase": "interaction", "delay_s": 2 } })"));
+  doc["body_regions"]["human"] = 22;
+  s = Parse(doc.dump());
+  EXPECT_EQ(s.task_expectations.at("ends_clear_of_human").source,
+            "default: the case assigns human channel(s) human, hand_plate a body area");
+}
+
 TEST(HandPlateRegion, TheFaultWithoutARegionIsBadInput) {
   json doc = PlateCase();
   doc.erase("body_regions");

@@ -154,10 +154,13 @@ std::vector<CheckResult> TaskOutcomeChecks(const TaskOutcomeInputs& in,
           /*lower_bound=*/false, "rad/s"));
     }
   }
-  // Clear of the human at the end.
+  // Clear of the human at the end: every human channel of the case.
   {
     const std::string name = "task_ends_clear_of_human";
     const TaskExpectationItem& e = in.ends_clear_of_human;
+    FB_CHECK(e.expect == Expectation::kNotChecked || !in.human_channels.empty(),
+             "task check " << name << " is " << ExpectationName(e.expect) << " (" << e.source
+                           << ") but no human channel is given");
     if (e.expect == Expectation::kNotChecked) {
       notes.push_back(name + " not checked: " + e.source);
     } else if (rows == 0) {
@@ -166,18 +169,27 @@ std::vector<CheckResult> TaskOutcomeChecks(const TaskOutcomeInputs& in,
                             "measurement)",
                             false, "N"));
     } else {
-      const size_t x = Column(trace, "f_human_x", name);
-      const size_t y = Column(trace, "f_human_y", name);
-      const size_t z = Column(trace, "f_human_z", name);
       const size_t r = rows - 1;
-      const double f = std::sqrt(trace.at(r, x) * trace.at(r, x) + trace.at(r, y) * trace.at(r, y) +
-                                 trace.at(r, z) * trace.at(r, z));
+      double worst = 0.0;
+      std::string worst_channel, each;
+      for (const std::string& ch : in.human_channels) {
+        const size_t x = Column(trace, "f_" + ch + "_x", name);
+        const size_t y = Column(trace, "f_" + ch + "_y", name);
+        const size_t z = Column(trace, "f_" + ch + "_z", name);
+        const double f = std::sqrt(trace.at(r, x) * trace.at(r, x) +
+                                   trace.at(r, y) * trace.at(r, y) + trace.at(r, z) * trace.at(r, z));
+        if (worst_channel.empty() || f > worst) {
+          worst = f;
+          worst_channel = ch;
+        }
+        each += (each.empty() ? "" : ", ") + std::string("|f_") + ch + "| = " + FormatNumber(f) + " N";
+      }
       checks.push_back(Flag(
-          name, f <= kContactThreshold_n, f, kContactThreshold_n,
+          name, worst <= kContactThreshold_n, worst, kContactThreshold_n,
           "robot clear of the human at the end of the run (" + e.source + ")", end_s,
-          "|f_human| of the last row (t = " + Seconds(*end_s) + ") = " + FormatNumber(f) +
-              " N; clear = at most the contact threshold " + FormatNumber(kContactThreshold_n) +
-              " N",
+          "last row (t = " + Seconds(*end_s) + "): " + each + "; largest on channel " +
+              worst_channel + "; clear = every human channel at most the contact threshold " +
+              FormatNumber(kContactThreshold_n) + " N",
           /*lower_bound=*/false, "N"));
     }
   }

@@ -44,6 +44,7 @@ struct TaskRun {
     in.contact_loss_detected = {Expectation::kNotChecked, "default: no contact-loss fault"};
     in.ends_at_rest = {Expectation::kRequired, "default"};
     in.ends_clear_of_human = {Expectation::kRequired, "default: human"};
+    in.human_channels = {"human"};
   }
   std::vector<CheckResult> Checks() {
     notes.clear();
@@ -156,6 +157,60 @@ TEST(TaskOutcome, EndsClearOfTheHuman) {
   EXPECT_TRUE(run.Check("task_ends_clear_of_human").passed);
   run.in.ends_clear_of_human = {Expectation::kNotChecked, "default: the case has no human contact"};
   EXPECT_FALSE(run.Has("task_ends_clear_of_human"));
+}
+
+// A trace with channels human and hand_plate; the last row gets |f_human| =
+// `human_n` (along x) and |f_hand_plate| = `plate_n` (3-4-5 in y and z).
+Trace TwoChannelTrace(double human_n, double plate_n) {
+  std::vector<std::string> cols = {"t_s"};
+  for (int j = 1; j <= 7; ++j) cols.push_back("dq" + std::to_string(j));
+  for (const char* ch : {"human", "hand_plate"}) {
+    for (const char* a : {"x", "y", "z"}) cols.push_back(std::string("f_") + ch + "_" + a);
+  }
+  Trace t(cols);
+  for (size_t r = 0; r < 1000; ++r) {
+    auto row = t.AppendRow();
+    std::fill(row.begin(), row.end(), 0.0);
+    row[0] = static_cast<double>(r) * kDt;
+    if (r == 999) {
+      row[8] = human_n;
+      row[12] = 0.6 * plate_n;
+      row[13] = 0.8 * plate_n;
+    }
+  }
+  return t;
+}
+
+TEST(TaskOutcome, EndsClearOfEveryHumanChannel) {
+  TaskRun run;
+  run.in.first_event_s = 0.5;
+  run.in.human_channels = {"human", "hand_plate"};
+  // The bit left resting on the finger: 9.9 N on hand_plate, the palm clear.
+  run.trace = TwoChannelTrace(0.0, 9.9);
+  CheckResult c = run.Check("task_ends_clear_of_human");
+  EXPECT_FALSE(c.passed);
+  EXPECT_NEAR(c.value, 9.9, 1e-12);
+  ASSERT_TRUE(c.first_violation_s);
+  EXPECT_DOUBLE_EQ(*c.first_violation_s, 0.999);
+  EXPECT_NE(c.detail.find("|f_human| = 0 N, |f_hand_plate| = 9.9 N; largest on channel hand_plate"),
+            std::string::npos)
+      << c.detail;
+  // Judged on f_human alone (the old check) the same run would pass.
+  run.in.human_channels = {"human"};
+  EXPECT_TRUE(run.Check("task_ends_clear_of_human").passed);
+  // The palm still pressing fails on channel human.
+  run.in.human_channels = {"human", "hand_plate"};
+  run.trace = TwoChannelTrace(2.0, 0.5);
+  c = run.Check("task_ends_clear_of_human");
+  EXPECT_FALSE(c.passed);
+  EXPECT_DOUBLE_EQ(c.value, 2.0);
+  EXPECT_NE(c.detail.find("largest on channel human"), std::string::npos) << c.detail;
+  // Both at most the threshold: clear.
+  run.trace = TwoChannelTrace(0.5, 0.5);
+  EXPECT_TRUE(run.Check("task_ends_clear_of_human").passed);
+  // Checked with no human channel is an internal error, not a silent pass.
+  run.in.human_channels.clear();
+  EXPECT_THROW(run.Checks(), InternalError);
 }
 
 TEST(TaskOutcome, FailingTaskChecksFailTheVerdictWithTheirDetail) {

@@ -25,6 +25,7 @@
 #include "faultbench/gate/task_outcome.h"
 #include "faultbench/report/plot_file.h"
 #include "faultbench/run/sandbox.h"
+#include "faultbench/task/cell_channels.h"
 
 namespace faultbench {
 namespace {
@@ -167,6 +168,11 @@ std::vector<CheckResult> TaskChecks(const SuiteItem& item, const RunRecord& reco
   in.contact_loss_detected = ExpectationOf(sc, "contact_loss_detected");
   in.ends_at_rest = ExpectationOf(sc, "ends_at_rest");
   in.ends_clear_of_human = ExpectationOf(sc, "ends_clear_of_human");
+  for (const std::string& ch : HumanContactChannelNames()) {
+    for (const RegionAssignment& r : sc.regions) {
+      if (r.channel == ch) in.human_channels.push_back(ch);
+    }
+  }
   return TaskOutcomeChecks(in, notes);
 }
 

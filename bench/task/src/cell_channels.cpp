@@ -10,6 +10,11 @@ const std::vector<std::string>& CellChannelNames() {
   return names;
 }
 
+const std::vector<std::string>& HumanContactChannelNames() {
+  static const std::vector<std::string> names = {"human", "hand_plate"};
+  return names;
+}
+
 std::vector<std::string> CellChannelNames(const CellParams& cell) {
   std::vector<std::string> names;
   for (const std::string& channel : CellChannelNames()) {

@@ -15,8 +15,9 @@
 // - task_contact_loss_detected: required after broken_shaft, stripped_head,
 //   bit_slip: the task detected the contact loss (contact_loss_s).
 // - task_ends_at_rest: max_i |dq_i| of the last row ≤ kRestSpeed_rad_per_s.
-// - task_ends_clear_of_human: when the case has a human contact, the force
-//   on the human in the last row |f_human| ≤ kContactThreshold_n.
+// - task_ends_clear_of_human: when the case assigns a body area to a human
+//   channel (human, hand_plate: HumanContactChannelNames), the force on every
+//   such channel in the last row |f_<ch>| ≤ kContactThreshold_n.
 // "forbidden" turns the two event checks round (the event must not happen);
 // "not_checked" leaves a check out, with a note.
 #pragma once
@@ -70,11 +71,15 @@ struct TaskOutcomeInputs {
   double screw_rise_m = 0.0;
   double screw_end_rise_m = 0.0;
   TaskExpectationItem screw_removed, contact_loss_detected, ends_at_rest, ends_clear_of_human;
+  /// The human channels task_ends_clear_of_human judges (the case's human
+  /// channels with a body area, trace order); not empty when it is checked.
+  std::vector<std::string> human_channels;
 };
 
 /// The task_* checks in the order of the header comment; a check left out
 /// adds a note to `notes`. Throws InternalError if the trace lacks a column
-/// a check needs (t_s, dq1..dq7, f_human_x/y/z) while it has rows.
+/// a check needs (t_s, dq1..dq7, f_<ch>_x/y/z of each human channel) while it
+/// has rows, or if task_ends_clear_of_human is checked with no human channel.
 std::vector<CheckResult> TaskOutcomeChecks(const TaskOutcomeInputs& inputs,
                                            std::vector<std::string>& notes);
 

@@ -23,6 +23,11 @@ inline constexpr double kBitTipRadius_m = 0.0025;
 /// accepts body regions for these names.
 const std::vector<std::string>& CellChannelNames();
 
+/// The channels of CellChannelNames() on which a person's body touches the
+/// robot or its tool, in trace order: "human" (the push on the drill
+/// housing) and "hand_plate" (the body part resting on the plate).
+const std::vector<std::string>& HumanContactChannelNames();
+
 /// The channels a cell built with `cell` has, in trace order.
 std::vector<std::string> CellChannelNames(const CellParams& cell);
 
