@@ -80,7 +80,7 @@ std::string MarginText(const CheckView& c) {
 /// The channel a per-channel ISO check is about ("" for the others).
 std::string CheckChannel(const std::string& name) {
   for (const char* p : {"iso_transient_force_", "iso_transient_pressure_", "iso_quasi_static_force_",
-                        "iso_transfer_energy_"}) {
+                        "iso_quasi_static_pressure_", "iso_transfer_energy_"}) {
     if (name.starts_with(p)) return name.substr(std::string(p).size());
   }
   return "";
@@ -98,6 +98,10 @@ std::string Formula(const std::string& name) {
   if (name.starts_with("iso_quasi_static_force_")) {
     return "contact = run of ticks with |f_ch| > 0.5 N (tick mean); F_QS = max |f_ch| from 0.5 s "
            "after a contact's start to its end; pass if F_QS ≤ quasi-static force limit";
+  }
+  if (name.starts_with("iso_quasi_static_pressure_")) {
+    return "p_QS = |f_ch| / A_ch over the ticks of F_QS (uniform pressure over the channel's contact "
+           "area); pass if p_QS ≤ quasi-static pressure limit";
   }
   if (name.starts_with("iso_transfer_energy_")) {
     return "E = F_peak² / (2 k) with k the area's effective spring constant (Table A.3); pass if "
@@ -199,6 +203,11 @@ std::optional<Decider> FindDecider(const RunView& r, const PlotData& plot,
       d.scale = 1.0 / a->second;
     } else if (c.name.starts_with("iso_quasi_static_force_")) {
       d.signal = "f_" + ch + "_n";
+    } else if (c.name.starts_with("iso_quasi_static_pressure_")) {
+      const auto a = area_cm2.find(ch);
+      if (a == area_cm2.end()) continue;
+      d.signal = "f_" + ch + "_n";
+      d.scale = 1.0 / a->second;
     } else if (c.name == "energy_total") {
       d.signal = "e_total_j";
     } else if (c.name == "tank_bounds") {
@@ -595,7 +604,8 @@ void Builder::System() {
 void Builder::ContactTable() {
   h_ += "<section id=\"contact\"><h2>5. Contact cases</h2><table class=\"grid contact\"><thead><tr>"
         "<th>run</th><th>channel</th><th>peak transient force</th><th>transient pressure</th>"
-        "<th>quasi-static force</th><th>energy</th><th>verdict</th><th>golden</th>"
+        "<th>quasi-static force</th><th>quasi-static pressure</th><th>energy</th><th>verdict</th>"
+        "<th>golden</th>"
         "</tr></thead><tbody>";
   size_t rows = 0;
   for (const RunView& r : s_.runs) {
@@ -623,14 +633,15 @@ void Builder::ContactTable() {
       ++rows;
       h_ += "<tr><td><a href=\"#" + H(Anchor(r)) + "\">" + H(RunId(r)) + "</a></td><td>" + H(ch) +
             "</td>" + cell("iso_transient_force_") + cell("iso_transient_pressure_") +
-            cell("iso_quasi_static_force_") + cell("iso_transfer_energy_") + "<td class=\"v-" +
+            cell("iso_quasi_static_force_") + cell("iso_quasi_static_pressure_") +
+            cell("iso_transfer_energy_") + "<td class=\"v-" +
             r.verdict + "\">" + r.verdict + "</td><td>" +
-            (r.golden.pass ? "match" : "<b>differs</b>") + "</td></tr><tr class=\"repro\"><td colspan=\"8\">"
+            (r.golden.pass ? "match" : "<b>differs</b>") + "</td></tr><tr class=\"repro\"><td colspan=\"9\">"
             "reproduce: <code class=\"cmd\">" + H(Reproduce(r)) + "</code> → fingerprint <code>" +
             H(r.trace_sha256) + "</code></td></tr>";
     }
   }
-  if (rows == 0) h_ += "<tr><td colspan=\"8\">no run has a channel assigned to a body region</td></tr>";
+  if (rows == 0) h_ += "<tr><td colspan=\"9\">no run has a channel assigned to a body region</td></tr>";
   h_ += "</tbody></table><p class=\"note\">Reproduce: run the command from a checkout of commit <code>" +
         H(s_.git_commit) + "</code>; its <code>OUT/&lt;case&gt;/&lt;controller&gt;/summary.json</code> "
         "must show the fingerprint above (<code>trace_sha256</code>: SHA-256 over the samples; "

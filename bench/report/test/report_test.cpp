@@ -102,7 +102,8 @@ struct Folder {
         {"faults", {{{"fired_at_s", 1.2}}}},
         {"metrics", {{"peak_human_force_n", 300.0}}},
         {"checks", {Check("iso_transient_force_human", false, 300.0, 280.0, "N", 1.234),
-                    Check("iso_quasi_static_force_human", true, 25.0, 140.0, "N", nullptr)}},
+                    Check("iso_quasi_static_force_human", true, 25.0, 140.0, "N", nullptr),
+                    Check("iso_quasi_static_pressure_human", true, 4.0, 260.0, "N/cm^2", nullptr)}},
         {"notes", {"iso_transfer_energy_human not checked: no limit"}},
         {"golden", {{"pass", false}, {"file", golden_file.string()}, {"provenance", "p"},
                     {"failures", {"f_human_peak: leaves its band first at t = 1.225 s; largest deviation 275 N"}}}},
@@ -351,6 +352,9 @@ TEST(Report, AFailingRunShowsItsDecidingWindowAndFirstOutOfBandSignal) {
   EXPECT_NE(html.find("class=\"plot-golden\" data-signal=\"f_human_peak\""), std::string::npos);
   EXPECT_NE(html.find("first out of band t = 1.225 s"), std::string::npos);
   EXPECT_NE(html.find("<tr class=\"run\" data-run=\"human_push/ctrl\">"), std::string::npos);
+  // The contact table has a quasi-static pressure column, filled per channel.
+  EXPECT_NE(html.find("<th>quasi-static force</th><th>quasi-static pressure</th>"), std::string::npos);
+  EXPECT_NE(html.find(">4 N/cm^2<br><small>limit 260"), std::string::npos);
   EXPECT_EQ(html.find("<script"), std::string::npos);
   EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org/2000/svg"));  // no other URL
   const std::string md = ReadAll(r.markdown);
