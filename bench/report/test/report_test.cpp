@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -174,13 +173,18 @@ TEST(Decimation, TheSvgPathReachesTheSpike) {
   plot.series.push_back({"x", "#000", &t, &v, &v});
   const std::string svg = plot.Render();
   // The plot area is y = 26 (top, value 100) to height - 34 (value 0).
-  const std::smatch m = [&] {
-    std::smatch s;
-    std::regex_search(svg, s, std::regex("<path d=\"([^\"]*)\" fill=\"none\""));
-    return s;
-  }();
-  ASSERT_FALSE(m.empty());
-  const std::string d = m[1];
+  // The series path (found by hand: libstdc++'s recursive std::regex
+  // overflows the stack on a path this long under AddressSanitizer).
+  const std::string open = "<path d=\"", close = "\" fill=\"none\"";
+  size_t at = 0, end = std::string::npos;
+  while ((at = svg.find(open, at)) != std::string::npos) {
+    at += open.size();
+    end = svg.find('"', at);
+    ASSERT_NE(end, std::string::npos);
+    if (svg.compare(end, close.size(), close) == 0) break;
+  }
+  ASSERT_NE(at, std::string::npos) << "no series path";
+  const std::string d = svg.substr(at, end - at);
   EXPECT_NE(d.find(",26.0"), std::string::npos) << d;
 }
 
