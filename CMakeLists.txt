@@ -5,6 +5,10 @@ project(faultbench VERSION 0.1.0 LANGUAGES C CXX
 option(FAULTBENCH_BUILD_TESTS "Build the unit and physics tests" ON)
 option(FAULTBENCH_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FAULTBENCH_WERROR "Treat compiler warnings as errors" OFF)
+# The physics and end-to-end test programs, and what only they use (the
+# mutant plugins of the mutation test). The sanitizer job (`asan` preset)
+# turns them off and runs the unit tier.
+option(FAULTBENCH_BUILD_INTEGRATION_TESTS "Build the physics and end-to-end test programs" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)

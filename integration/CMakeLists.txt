@@ -4,7 +4,7 @@
 # end-to-end tier (the faultbench program, through its command line).
 # The sanitizer job (ci/sanitize, `asan` preset) runs the unit tier only and
 # turns the physics and end-to-end programs off, which halves its build.
-option(FAULTBENCH_BUILD_INTEGRATION_TESTS "Build the physics and end-to-end test programs" ON)
+# (FAULTBENCH_BUILD_INTEGRATION_TESTS is declared in the top-level CMakeLists.txt.)
 if(FAULTBENCH_BUILD_INTEGRATION_TESTS)
   add_subdirectory(physics)
   add_subdirectory(e2e)

@@ -53,34 +53,36 @@ faultbench_add_test(controller_allocation_test TIER unit SOURCES controller_allo
 # The test replaces operator new/delete with malloc/free on purpose.
 target_compile_options(controller_allocation_test PRIVATE -Wno-mismatched-new-delete)
 
-# Mutants of the example plugin for the gate's mutation test
-# (integration/e2e/mutation_test.cpp): one MODULE per FB_MUTANT_* switch.
-set(FB_CONTROLLERS_DIR "${PROJECT_SOURCE_DIR}/controllers")
-set(FB_MUTANTS stiffness_x110 stiffness_x200 damping_flip damping_zero lambda_one tank_bypass
-    inert noise)
-# The unmutated sources once (position-independent, hidden like the plugin).
-add_library(fb_mutant_common OBJECT
-  ${FB_CONTROLLERS_DIR}/src/spatial_spring.cpp
-  ${FB_CONTROLLERS_DIR}/src/torque_rate_saturation.cpp
-  ${FB_CONTROLLERS_DIR}/src/energy_tank.cpp
-  ${FB_CONTROLLERS_DIR}/src/controller_fault.cpp
-  ${FB_CONTROLLERS_DIR}/src/controller_params.cpp
-  ${FB_CONTROLLERS_DIR}/src/param_schema.cpp)
-target_compile_features(fb_mutant_common PRIVATE cxx_std_20)
-target_include_directories(fb_mutant_common PRIVATE ${FB_CONTROLLERS_DIR}/include)
-target_link_libraries(fb_mutant_common PRIVATE faultbench::model)
-set_target_properties(fb_mutant_common PROPERTIES POSITION_INDEPENDENT_CODE ON
-  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-foreach(mutant IN LISTS FB_MUTANTS)
-  string(TOUPPER ${mutant} upper)
-  add_library(fb_mutant_${mutant} MODULE
-    mutants/mutant_plugin.cpp
-    ${FB_CONTROLLERS_DIR}/src/energy_aware_impedance.cpp
-    $<TARGET_OBJECTS:fb_mutant_common>)
-  target_compile_definitions(fb_mutant_${mutant} PRIVATE FB_MUTANT_${upper})
-  target_compile_features(fb_mutant_${mutant} PRIVATE cxx_std_20)
-  target_include_directories(fb_mutant_${mutant} PRIVATE ${FB_CONTROLLERS_DIR}/include)
-  target_link_libraries(fb_mutant_${mutant} PRIVATE faultbench::model)
-  set_target_properties(fb_mutant_${mutant} PROPERTIES
-    PREFIX "lib" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-endforeach()
+if(FAULTBENCH_BUILD_INTEGRATION_TESTS)
+  # Mutants of the example plugin for the gate's mutation test
+  # (integration/e2e/mutation_test.cpp): one MODULE per FB_MUTANT_* switch.
+  set(FB_CONTROLLERS_DIR "${PROJECT_SOURCE_DIR}/controllers")
+  set(FB_MUTANTS stiffness_x110 stiffness_x200 damping_flip damping_zero lambda_one tank_bypass
+      inert noise)
+  # The unmutated sources once (position-independent, hidden like the plugin).
+  add_library(fb_mutant_common OBJECT
+    ${FB_CONTROLLERS_DIR}/src/spatial_spring.cpp
+    ${FB_CONTROLLERS_DIR}/src/torque_rate_saturation.cpp
+    ${FB_CONTROLLERS_DIR}/src/energy_tank.cpp
+    ${FB_CONTROLLERS_DIR}/src/controller_fault.cpp
+    ${FB_CONTROLLERS_DIR}/src/controller_params.cpp
+    ${FB_CONTROLLERS_DIR}/src/param_schema.cpp)
+  target_compile_features(fb_mutant_common PRIVATE cxx_std_20)
+  target_include_directories(fb_mutant_common PRIVATE ${FB_CONTROLLERS_DIR}/include)
+  target_link_libraries(fb_mutant_common PRIVATE faultbench::model)
+  set_target_properties(fb_mutant_common PROPERTIES POSITION_INDEPENDENT_CODE ON
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  foreach(mutant IN LISTS FB_MUTANTS)
+    string(TOUPPER ${mutant} upper)
+    add_library(fb_mutant_${mutant} MODULE
+      mutants/mutant_plugin.cpp
+      ${FB_CONTROLLERS_DIR}/src/energy_aware_impedance.cpp
+      $<TARGET_OBJECTS:fb_mutant_common>)
+    target_compile_definitions(fb_mutant_${mutant} PRIVATE FB_MUTANT_${upper})
+    target_compile_features(fb_mutant_${mutant} PRIVATE cxx_std_20)
+    target_include_directories(fb_mutant_${mutant} PRIVATE ${FB_CONTROLLERS_DIR}/include)
+    target_link_libraries(fb_mutant_${mutant} PRIVATE faultbench::model)
+    set_target_properties(fb_mutant_${mutant} PROPERTIES
+      PREFIX "lib" CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  endforeach()
+endif()
