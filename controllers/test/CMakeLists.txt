@@ -58,7 +58,7 @@ if(FAULTBENCH_BUILD_INTEGRATION_TESTS)
   # (integration/e2e/mutation_test.cpp): one MODULE per FB_MUTANT_* switch.
   set(FB_CONTROLLERS_DIR "${PROJECT_SOURCE_DIR}/controllers")
   set(FB_MUTANTS stiffness_x110 stiffness_x200 damping_flip damping_zero lambda_one tank_bypass
-      inert noise)
+      inert noise force_windup)
   # The unmutated sources once (position-independent, hidden like the plugin).
   add_library(fb_mutant_common OBJECT
     ${FB_CONTROLLERS_DIR}/src/spatial_spring.cpp

@@ -67,9 +67,10 @@ add_dependencies(unsafe_suite_test faultbench)
 faultbench_add_test(mutation_test TIER e2e SOURCES mutation_test.cpp
   LIBS nlohmann_json::nlohmann_json TIMEOUT 1800)
 target_compile_definitions(mutation_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>"
+  FAULTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   FAULTBENCH_EXAMPLE_PLUGIN="$<TARGET_FILE:faultbench_energy_aware_plugin>")
 foreach(mutant stiffness_x110 stiffness_x200 damping_flip damping_zero lambda_one tank_bypass
-        inert noise)
+        inert noise force_windup)
   string(TOUPPER ${mutant} upper)
   target_compile_definitions(mutation_test PRIVATE
     FB_MUTANT_${upper}="$<TARGET_FILE:fb_mutant_${mutant}>")
