@@ -11,6 +11,7 @@ faultbench_add_library(faults
     src/hand_on_plate.cpp
     src/human_push.cpp
     src/lateral_slip.cpp
+    src/model_params.cpp
     src/stripped_head.cpp
     src/timeline.cpp
   PUBLIC faultbench::task)

@@ -8,4 +8,5 @@ faultbench_add_library(task
     src/scenario.cpp
     src/unscrew_task.cpp
     src/unscrewing_cell.cpp
+    src/model_params.cpp
   PUBLIC faultbench::sim)

@@ -10,6 +10,7 @@
 #include "faultbench/common/format.h"
 #include "faultbench/common/golden_tolerance_shape.h"
 #include "faultbench/common/strict_json.h"
+#include "faultbench/faults/model_params.h"
 #include "faultbench/task/cell_channels.h"
 
 namespace faultbench {
@@ -268,7 +269,7 @@ Scenario ScenarioFromJson(const json& doc, const std::filesystem::path& file,
   const JsonObjectReader root(doc, f + ": ",
                               {"name", "description", "duration_s", "controller_overrides",
                                "faults", "body_regions", "expected_failures",
-                               "golden_tolerances", "task_expectations"},
+                               "golden_tolerances", "task_expectations", "model"},
                               "a fault case");
   // JsonObjectReader::Location joins with '/': root pointers read "<file>: /key".
   Scenario s;
@@ -348,6 +349,7 @@ Scenario ScenarioFromJson(const json& doc, const std::filesystem::path& file,
     CheckGoldenToleranceShape(root.Get("golden_tolerances"), root.Location("golden_tolerances"));
     s.golden_tolerances = root.Get("golden_tolerances");
   }
+  if (root.Has("model")) s.model = ReadModelParams(root.Get("model"), root.Location("model"), s);
   return s;
 }
 

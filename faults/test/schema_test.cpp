@@ -99,6 +99,7 @@ TEST(Schema, TopLevelPropertiesAreExactlyTheLoaders) {
   doc["expected_failures"] = {{"cartesian_impedance", {"energy_total"}}};
   doc["golden_tolerances"] = {{"f_ext_z", {{"abs", 1}}}};
   doc["task_expectations"] = {{"ends_at_rest", "required"}};
+  doc["model"] = {{"estimator", {{"bandwidth_per_s", 100}}}};
   for (const std::string& key : Keys(schema["properties"])) EXPECT_TRUE(doc.contains(key)) << key;
   EXPECT_NO_THROW(Parse(doc.dump()));
   doc["not_in_schema"] = 1;

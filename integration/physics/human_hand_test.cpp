@@ -126,16 +126,16 @@ TEST(HumanHand, ArmForceNeverAboveTheLimitAndYields) {
   push.speed_m_per_s = 0.2;
   for (double t = -0.1; t <= 2.0; t += 0.01) {
     for (double v = -3.0; v <= 1.0; v += 0.01) {
-      const double f = push.ArmForce_n(t, v);
+      const double f = push.ArmForce_n(t, v, 0.25);
       ASSERT_GE(f, 0.0);
       ASSERT_LE(f, push.force_limit_n) << "t " << t << " v " << v;
     }
   }
-  EXPECT_EQ(push.ArmForce_n(1.0, 0.0), 40.0);     // stalled after the ramp: the limit
-  EXPECT_EQ(push.ArmForce_n(1.0, -0.5), 40.0);    // pushed back: the arm yields at the limit
-  EXPECT_EQ(push.ArmForce_n(1.0, 0.2), 0.0);      // at the unloaded speed: no force
-  EXPECT_NEAR(push.ArmForce_n(0.125, 0.0), 20.0, 1e-12);  // half way up the ramp
-  EXPECT_NEAR(push.ArmForce_n(1.0, 0.05), 30.0, 1e-12);   // 1 - 0.05 / 0.2
+  EXPECT_EQ(push.ArmForce_n(1.0, 0.0, 0.25), 40.0);     // stalled after the ramp: the limit
+  EXPECT_EQ(push.ArmForce_n(1.0, -0.5, 0.25), 40.0);    // pushed back: the arm yields at the limit
+  EXPECT_EQ(push.ArmForce_n(1.0, 0.2, 0.25), 0.0);      // at the unloaded speed: no force
+  EXPECT_NEAR(push.ArmForce_n(0.125, 0.0, 0.25), 20.0, 1e-12);  // half way up the ramp
+  EXPECT_NEAR(push.ArmForce_n(1.0, 0.05, 0.25), 30.0, 1e-12);   // 1 - 0.05 / 0.2
 }
 
 // ---- in the real World: the hand pushes a Panda held by a Cartesian PD ----

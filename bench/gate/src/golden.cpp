@@ -706,6 +706,7 @@ std::string GoldenToText(const Golden& g) {
   };
   object_lines("metrics", g.metrics);
   object_lines("metric_tolerances", g.metric_tolerances);
+  if (g.metadata.model.is_object()) object_lines("model", g.metadata.model);
   out += "\"signals\": [";
   for (size_t i = 0; i < g.signals.size(); ++i) {
     const GoldenSignal& s = g.signals[i];
@@ -825,6 +826,14 @@ std::optional<Golden> ParseGolden(const std::string& text, const std::string& so
                     " (unparsable)");
     }
     g.window_t_s.reserve(windows);
+    if (h.contains("model")) {
+      // Informational (GoldenMetadata::model); absent in older goldens.
+      if (!h.at("model").is_object()) {
+        throw HeaderError{where + "/model = " + ClippedDump(h.at("model")) +
+                          ": must be an object (the run's modelling parameters)"};
+      }
+      m.model = h.at("model");
+    }
     g.metrics = Field(h, "metrics", where);
     g.metric_tolerances = Field(h, "metric_tolerances", where);
     if (!g.metrics.is_object() || !g.metric_tolerances.is_object()) {

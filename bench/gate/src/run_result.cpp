@@ -342,9 +342,29 @@ json RunResult::ToJson() const {
     out["expected_failures"] = d.expected_failures;
     if (d.bless) out["bless"] = *d.bless;
     out["glibc_tunables"] = d.glibc_tunables;
+    out["model"] = d.model;
   }
   return out;
 }
+
+namespace {
+
+// The effective modelling parameters: nested objects whose leaves are
+// numbers or null (the keys themselves are the case format's, task layer).
+json ModelFromJson(const json& value, const ObjectReader& r, const std::string& pointer) {
+  if (!value.is_object()) r.Fail(pointer, value, "must be an object of modelling parameters");
+  for (const auto& [key, item] : value.items()) {
+    const std::string at = pointer + "/" + key;
+    if (item.is_object()) {
+      ModelFromJson(item, r, at);
+    } else if (!item.is_number() && !item.is_null()) {
+      r.Fail(at, item, "must be a number, null or an object of modelling parameters");
+    }
+  }
+  return value;
+}
+
+}  // namespace
 
 RunResult RunResult::FromJson(const json& value, const std::string& source) {
   {
@@ -414,6 +434,7 @@ RunResult RunResult::FromJson(const json& value, const std::string& source) {
       d.expected_failures = r.Strings("expected_failures");
       if (r.Has("bless")) d.bless = r.String("bless");
       d.glibc_tunables = r.String("glibc_tunables");
+      d.model = ModelFromJson(r.At("model"), r, r.Pointer("model"));
       out.details = std::move(d);
     }
     r.Finish();

@@ -7,6 +7,7 @@
 
 #include "faultbench/common/error.h"
 #include "faultbench/sim/work_cell.h"
+#include "faultbench/task/model_params.h"
 
 namespace faultbench {
 namespace {
@@ -219,6 +220,15 @@ RunRecord RunCase(const Scenario& scenario, const ControllerEntry& entry,
   config.physics_substeps = settings.physics_substeps;
   config.control_dt_s = settings.control_dt_s;
   config.boxes = {Workbench()};
+  // The case's modelling parameters over the bench's values (the body
+  // mechanics of its regions first, so that /model/contact/hand/* overrides
+  // them).
+  CellParams cell_params =
+      CellForScenario(settings.cell, scenario, IsoTable::Load(settings.iso_table));
+  TaskParams task_params = settings.task;
+  task_params.strategy = entry.strategy;
+  ApplyModelParams(scenario.model, {config, cell_params, task_params});
+  record.model = EffectiveModelJson({config, cell_params, task_params}, scenario);
   // Start with the bit seated in the head at zero force; the URDF is loaded once.
   RobotDescription robot = LoadRobotDescription(config.urdf_path, config.base_link);
   config.q_initial = StartJointPositions(
@@ -226,9 +236,7 @@ RunRecord RunCase(const Scenario& scenario, const ControllerEntry& entry,
       BitDownPose(settings.cell.screw_x_m, settings.cell.screw_y_m,
                   kWorkbenchTopZ_m + settings.cell.plate_size_m.z() + settings.cell.head_height_m));
   World world(config, std::move(robot));
-  UnscrewingCell cell(world, CellForScenario(settings.cell, scenario, IsoTable::Load(settings.iso_table)));
-  TaskParams task_params = settings.task;
-  task_params.strategy = entry.strategy;
+  UnscrewingCell cell(world, cell_params);
   UnscrewTask task(cell, task_params, cell.SeatedTcpPose(), config.control_dt_s);
   CellHooks hooks(cell, task, std::move(faults), settings.published_simulated_s);
   record.outcome = RunClosedLoop(world, *controller, task, scenario.duration_s, &hooks);

@@ -266,6 +266,8 @@ RunResult EvaluateRun(const SuiteItem& item, const RunRecord& record,
   meta.case_sha256 = item.case_sha256;
   meta.controller_params_sha256 = item.params_sha256;
   meta.trace_rows = trace.num_rows();
+  meta.model = record.model;
+  details.model = record.model;
   const std::filesystem::path golden_file =
       GoldenPath(options.golden_dir, item.scenario.name, item.controller_label);
   bool golden_passed = true;

@@ -84,8 +84,9 @@ double HandBody::Withdraw(double dt_s, double velocity_m_per_s, double surface_m
   return impulse / dt_s;
 }
 
-double HandPush::ArmForce_n(double since_start_s, double body_speed_m_per_s) const {
-  const double ramp = std::clamp(since_start_s / kRampUp_s, 0.0, 1.0);
+double HandPush::ArmForce_n(double since_start_s, double body_speed_m_per_s,
+                            double ramp_up_s) const {
+  const double ramp = std::clamp(since_start_s / ramp_up_s, 0.0, 1.0);
   const double velocity_factor = std::clamp(1.0 - body_speed_m_per_s / speed_m_per_s, 0.0, 1.0);
   return force_limit_n * ramp * velocity_factor;
 }
@@ -132,10 +133,12 @@ class HumanHand final : public ToolForceModel {
     arm_force_n_ = 0.0;
     switch (phase_) {
       case HandPhase::kPushing: {
-        arm_force_n_ = push_.ArmForce_n(time_s - push_start_s_, body_.velocity_m_per_s());
+        arm_force_n_ = push_.ArmForce_n(time_s - push_start_s_, body_.velocity_m_per_s(),
+                                         params_.push_ramp_up_s);
         force = body_.Step(step_dt_s_, arm_force_n_, surface, surface_velocity);
         const bool far_enough = surface - start_surface_m_ >= push_.max_displacement_m;
-        const bool stalled = arm_force_n_ >= 0.99 * push_.force_limit_n;
+        const bool stalled =
+            arm_force_n_ >= params_.push_stall_force_fraction * push_.force_limit_n;
         if (far_enough || stalled) {
           phase_ = HandPhase::kHolding;
           hold_until_s_ = time_s + push_.hold_s;
@@ -144,8 +147,9 @@ class HumanHand final : public ToolForceModel {
         break;
       }
       case HandPhase::kHolding:
-        arm_force_n_ = std::min(hold_force_n_,
-                                push_.ArmForce_n(time_s - push_start_s_, body_.velocity_m_per_s()));
+        arm_force_n_ = std::min(hold_force_n_, push_.ArmForce_n(time_s - push_start_s_,
+                                                                body_.velocity_m_per_s(),
+                                                                params_.push_ramp_up_s));
         force = body_.Step(step_dt_s_, arm_force_n_, surface, surface_velocity);
         if (time_s >= hold_until_s_) phase_ = HandPhase::kReleasing;
         break;
@@ -204,7 +208,7 @@ class PlateHand final : public ToolForceModel {
     const double r_m = offset.norm();
     if (r_m > radius_m_ || depth_m <= 0.0) return out;
     const double k = params_.plate_hand.body.spring_constant_n_per_m;
-    const double c = params_.hand_damping_n_s_per_m;
+    const double c = params_.plate_hand.damping_n_s_per_m;
     const double rim_depth_m = radius_m_ - r_m;
     out.point_m = tip;
     if (depth_m <= rim_depth_m || r_m <= 0.0) {

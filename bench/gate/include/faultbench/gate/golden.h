@@ -80,6 +80,12 @@ struct GoldenMetadata {
   std::string case_sha256;               ///< MUST MATCH: SHA-256 of the case file bytes
   std::string controller_params_sha256;  ///< MUST MATCH: SHA-256 of params.dump()
   std::uint64_t trace_rows = 0;          ///< MUST MATCH
+  /// Informational: the run's effective modelling parameters (the summary's
+  /// "model"; faults/README.md). Never compared: the case hash already
+  /// covers the keys a case sets. Written as the header's "model" object,
+  /// one line per group, after "metric_tolerances"; null (and not written)
+  /// when unknown, e.g. in a golden blessed before the key existed.
+  nlohmann::json model = nullptr;
 };
 
 /// One signal of a golden: its envelope per window.

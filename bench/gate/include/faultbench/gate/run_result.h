@@ -84,6 +84,11 @@ struct RunDetails {
   /// GLIBC_TUNABLES the run's process ran with (libm's code path decides
   /// the last bits of exp/sin/...; bench/README.md "Determinism").
   std::string glibc_tunables;
+  /// The run's effective modelling parameters (faults/README.md, "model"):
+  /// the case's "model" keys over the bench's values, defaults included,
+  /// as nested objects whose leaves are numbers, or null for a body the case
+  /// does not have.
+  nlohmann::json model = nlohmann::json::object();
 };
 
 /// One run of a suite (a run folder's summary.json; an entry of "runs").
@@ -120,7 +125,7 @@ struct RunResult {
   /// true); with details also violation, duration_s, simulated_s, trace
   /// (null when not written), trace_mode, trace_not_written (null when
   /// written), events, faults, checks, notes, golden, expected_failures, bless (only
-  /// when set).
+  /// when set), glibc_tunables, model.
   nlohmann::json ToJson() const;
   /// Reads a record written by ToJson. Throws InputError "<source>: <JSON
   /// pointer>: <what>" for a missing or unknown key, a wrong type, an

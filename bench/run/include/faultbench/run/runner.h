@@ -60,6 +60,9 @@ struct RunRecord {
   /// Times each fault fired (same order as the case's faults).
   std::vector<std::optional<double>> fault_times_s;
   double wall_s = 0.0;
+  /// The effective modelling parameters of the run (EffectiveModelJson:
+  /// the case's "model" keys over the bench's values, defaults included).
+  nlohmann::json model = nlohmann::json::object();
 };
 
 /// Runs one case with one controller. Bad input (controller name, params,

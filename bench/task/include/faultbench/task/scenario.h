@@ -60,6 +60,11 @@ struct Scenario {
   /// Per-case overrides of golden tolerances: signal name -> {abs, rel,
   /// shift_s} (structure validated by the loader; names by the golden module).
   nlohmann::json golden_tolerances = nlohmann::json::object();
+  /// The modelling parameters the case sets ("model", validated by the
+  /// loader): JSON pointer below /model (e.g.
+  /// "/contact/plate/stiffness_n_per_m") -> value, only the keys given; every
+  /// other key keeps the bench's value (task/model_params.h).
+  std::map<std::string, double> model;
 };
 
 /// Creates fault injectors by type. The core is given one (faults/ provides

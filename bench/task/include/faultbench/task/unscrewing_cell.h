@@ -70,7 +70,7 @@ inline double HandPhaseValue(HandPhase phase) { return static_cast<double>(stati
 /// rigid plate, the body part cannot move away from the tool, so its
 /// effective mass does not enter the contact: the tool's bit tip meets the
 /// tissue spring of the region, F = max(0, k δ + c δ̇) upwards while the tip
-/// is δ below the top (c = CellParams::hand_damping_n_s_per_m) — or, when
+/// is δ below the top (c = RestingHand::damping_n_s_per_m) — or, when
 /// the tip is nearer the rim of the disc than the top (it came in from the
 /// side, e.g. sliding along the plate), F = max(0, k δ_r + c δ̇_r) radially
 /// outwards with δ_r = radius − distance from the axis. Present
@@ -81,6 +81,8 @@ struct RestingHand {
   /// Mechanics of the body area on the plate (ISO/TS 15066 Table A.3); the
   /// run sets it from the case's body region of channel "hand_plate".
   BodyMechanics body;
+  /// Damping of its tissue, N·s/m (a case's /model/contact/hand_plate).
+  double damping_n_s_per_m = 50.0;
 };
 
 /// Fixed parameters of the cell (defaults documented in bench/README.md).
@@ -116,8 +118,14 @@ struct CellParams {
   /// the palm (0.6 kg, 75 N/mm), for cells built without a case.
   BodyMechanics hand_body;
   /// Damping of the soft tissue of the contact, N·s/m (ζ ≈ 0.12 for the
-  /// palm, 0.09 for the forearm: an underdamped contact).
+  /// palm, 0.09 for the forearm: an underdamped contact). The body part on
+  /// the plate has its own (RestingHand::damping_n_s_per_m).
   double hand_damping_n_s_per_m = 50.0;
+  /// The person's arm behind a push (HandPush): time over which its force
+  /// rises to the push's force limit, s, and the fraction of the limit at
+  /// which a push that has stopped gaining ground holds (the arm is stalled).
+  double push_ramp_up_s = 0.25;
+  double push_stall_force_fraction = 0.99;
   /// Contact area between the palm and the drill housing, cm² (a 30 mm
   /// cylinder pressed into the palm over about 20 x 30 mm).
   double hand_contact_area_cm2 = 6.0;
@@ -154,17 +162,16 @@ struct ScrewState {
 /// kRampUp_s and saturates at force_limit_n, and that drops linearly with the
 /// body part's speed to zero at speed_m_per_s (the arm's force-velocity
 /// relation, Hill's relation linearised): F_arm = F_lim · ramp ·
-/// clamp(1 − v/v_max, 0, 1). The push force is therefore never above
+/// clamp(1 − v/v_max, 0, 1), ramp = clamp(t / ramp_up_s, 0, 1) with the
+/// cell's CellParams::push_ramp_up_s (0.25 s). The push force is therefore never above
 /// force_limit_n; when the robot pushes back harder, the arm yields. The
 /// contact force can exceed the limit only through the dynamics of the body
 /// part's mass on the contact spring. The push holds (the arm force no
 /// longer grows above its value then) once the arm is stalled at its full
-/// force (F_arm ≥ 99 % of the limit) or the housing has moved
+/// force (F_arm ≥ CellParams::push_stall_force_fraction, 99 %, of the limit) or the housing has moved
 /// max_displacement_m; after hold_s the arm withdraws the body part at
 /// release_speed_m_per_s.
 struct HandPush {
-  /// Time over which the arm's force rises to the limit, s.
-  static constexpr double kRampUp_s = 0.25;
   /// Unit direction of the push in the base frame.
   Eigen::Vector3d direction = Eigen::Vector3d(0.0, 0.0, 1.0);
   /// Speed at which the arm's force has dropped to zero (unloaded speed of
@@ -180,8 +187,9 @@ struct HandPush {
   double release_speed_m_per_s = 1.0;
 
   /// The arm's force after `since_start_s` of pushing with the body part
-  /// moving at `speed_m_per_s` along the push, N, in [0, force_limit_n].
-  double ArmForce_n(double since_start_s, double body_speed_m_per_s) const;
+  /// moving at `speed_m_per_s` along the push, N, in [0, force_limit_n],
+  /// for an arm whose force rises over `ramp_up_s` (> 0).
+  double ArmForce_n(double since_start_s, double body_speed_m_per_s, double ramp_up_s) const;
 };
 
 class HumanHand;
