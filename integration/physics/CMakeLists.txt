@@ -21,3 +21,5 @@ faultbench_add_test(tick_allocation_test TIER physics SOURCES tick_allocation_te
 target_compile_options(tick_allocation_test PRIVATE -Wno-mismatched-new-delete)
 faultbench_add_test(resting_hand_test TIER physics SOURCES resting_hand_test.cpp
   LIBS faultbench::task faultbench::sim)
+faultbench_add_test(model_params_physics_test TIER physics SOURCES model_params_test.cpp
+  LIBS faultbench::run faultbench::controllers faultbench::faults TIMEOUT 300)
