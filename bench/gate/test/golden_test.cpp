@@ -339,6 +339,48 @@ TEST(GoldenFile, RoundTripPassesAndIsDeterministic) {
   EXPECT_THAT(first, HasSubstr("\n15.6,"));  // the spike's window row
 }
 
+TEST(GoldenFile, ModelParametersAreWrittenReadAndNeverCompared) {
+  const ScratchDir scratch("model_parameters");
+  const fs::path file = scratch.path() / "c.golden";
+  auto read_text = [&](const std::string& text, std::string* error) {
+    WriteText(file, text);
+    return ReadGolden(file, error);
+  };
+  const Trace trace = MakeTrace();
+  GoldenMetadata meta = Meta();
+  meta.model = nlohmann::json::parse(
+      R"({"contact": {"head": {"stiffness_n_per_m": 30000.0}}, "estimator": {"bandwidth_per_s": 100.0}})");
+  const std::string text = GoldenToText(MakeGolden(trace, Metrics(), meta, kNoOverrides));
+  // One line per group, after the metric tolerances.
+  EXPECT_NE(text.find("\n},\n\"model\": {\n \"contact\": {\"head\":{\"stiffness_n_per_m\":"
+                      "30000.0}},\n \"estimator\": {\"bandwidth_per_s\":100.0}\n},\n"
+                      "\"signals\": ["),
+            std::string::npos);
+  std::string error;
+  const std::optional<Golden> read = read_text(text, &error);
+  ASSERT_TRUE(read.has_value()) << error;
+  EXPECT_EQ(read->metadata.model, meta.model);
+  EXPECT_EQ(GoldenToText(*read), text);
+  // Not compared: the case hash covers the keys a case sets.
+  GoldenMetadata other = Meta();
+  other.model = {{"estimator", {{"bandwidth_per_s", 12.5}}}};
+  const GoldenComparison c = CompareToGolden(*read, trace, Metrics(), other, kNoOverrides);
+  EXPECT_TRUE(c.pass) << Joined(c);
+  // A golden without the object (blessed before it existed) reads as null.
+  const std::string old_text = GoldenToText(MakeGolden(trace, Metrics(), Meta(), kNoOverrides));
+  EXPECT_EQ(old_text.find("\"model\""), std::string::npos);
+  const std::optional<Golden> old_read = read_text(old_text, &error);
+  ASSERT_TRUE(old_read.has_value()) << error;
+  EXPECT_TRUE(old_read->metadata.model.is_null());
+  // Anything but an object is unparsable.
+  std::string bad = text;
+  const size_t from = bad.find("\"model\": {");
+  bad.replace(from, bad.find("\"signals\"") - from, "\"model\": 5,\n");
+  EXPECT_FALSE(read_text(Reseal(bad), &error).has_value());
+  EXPECT_THAT(error, HasSubstr("header/model = 5: must be an object (the run's modelling "
+                               "parameters) (unparsable)"));
+}
+
 TEST(GoldenFile, FortySignalsFortySecondsStayUnderOneMebibyte) {
   const ScratchDir scratch("size");
   const fs::path& dir = scratch.path();

@@ -77,6 +77,19 @@ RunResult Judged() {
   g.unapproved = "golden/bit_slip/energy_aware_impedance.unapproved.golden";
   d.expected_failures = {"iso_transient_force_human"};
   d.glibc_tunables = "glibc.cpu.hwcaps=-AVX2,-FMA";
+  // The effective modelling parameters of a case without a human contact
+  // (faults/README.md, "model").
+  d.model = json::parse(R"({
+    "contact": {
+      "plate": {"stiffness_n_per_m": 30000.0, "damping_n_s_per_m": 100.0},
+      "head": {"stiffness_n_per_m": 100000.0, "damping_n_s_per_m": 100.0},
+      "bench": {"stiffness_n_per_m": 30000.0, "damping_n_s_per_m": 100.0},
+      "hand": {"stiffness_n_per_m": null, "damping_n_s_per_m": null, "effective_mass_kg": null},
+      "hand_plate": {"stiffness_n_per_m": null, "damping_n_s_per_m": null}},
+    "estimator": {"bandwidth_per_s": 12.5},
+    "task": {"engage_force_n": 15.0, "engage_speed_m_per_s": 0.003,
+             "engage_force_rate_n_per_s": 5.0, "force_feedback_gain_m_per_n_s": 0.0005},
+    "push": {"ramp_up_s": null, "stall_force_fraction": null}})");
   return r;
 }
 
@@ -124,7 +137,8 @@ TEST(RunResult, JudgedRunHasTheSummaryKeys) {
   EXPECT_EQ(Keys(Judged().ToJson()),
             (std::vector<std::string>{"case", "checks", "controller", "duration_s", "events",
                                       "expected_failures", "faults", "glibc_tunables", "golden",
-                                      "message", "metrics", "notes", "reasons", "simulated_s",
+                                      "message", "metrics", "model", "notes", "reasons",
+                                      "simulated_s",
                                       "status", "trace", "trace_mode", "trace_not_written",
                                       "trace_sha256", "verdict", "violation", "wall_s"}));
   const json j = Judged().ToJson();
@@ -207,6 +221,15 @@ TEST(RunResult, FromJsonNamesFilePointerValueAndWhatIsAllowed) {
   j["metrics"]["peak_f_ext_n"] = "15";
   EXPECT_EQ(FromJsonError(j),
             "out/summary.json: /metrics/peak_f_ext_n: must be a number, got a string \"15\"");
+  j = Judged().ToJson();
+  j["model"]["estimator"]["bandwidth_per_s"] = "12.5";
+  EXPECT_EQ(FromJsonError(j),
+            "out/summary.json: /model/estimator/bandwidth_per_s: must be a number, null or an "
+            "object of modelling parameters, got a string \"12.5\"");
+  j = Judged().ToJson();
+  j["model"] = json::array();
+  EXPECT_EQ(FromJsonError(j),
+            "out/summary.json: /model: must be an object of modelling parameters, got an array []");
   j = Judged().ToJson();
   j["checks"][0]["colour"] = 1;
   EXPECT_EQ(FromJsonError(j),
