@@ -5,6 +5,8 @@
 #include "faultbench/common/format.h"
 #include "faultbench/common/strict_json.h"
 #include "faultbench/faults/builtin_faults.h"
+#include "faultbench/sim/work_cell.h"
+#include "faultbench/task/model_params.h"
 
 namespace faultbench {
 namespace {
@@ -75,8 +77,15 @@ std::string DescribeTrigger(const Trigger& trigger, const NominalSchedule& sched
   return "";
 }
 
-std::string DescribeTimeline(const Scenario& scenario, const CellParams& cell,
-                             const TaskParams& task) {
+std::string DescribeTimeline(const Scenario& scenario, const CellParams& bench_cell,
+                             const TaskParams& bench_task) {
+  // The case's modelling parameters (its engagement force and speed move
+  // the schedule) over the bench's.
+  CellParams cell = bench_cell;
+  TaskParams task = bench_task;
+  WorldConfig world;
+  world.boxes = {Workbench()};
+  ApplyModelParams(scenario.model, {world, cell, task});
   const NominalSchedule nominal = EstimateSchedule(cell, task);
   const std::string file = scenario.source.string();
   // Faults that free the screw early (fired before the nominal unscrewing

@@ -119,3 +119,20 @@ TEST(Timeline, BrokenShaftMovesTheLaterPhasesAndFlagsUnreachableRises) {
 
 }  // namespace
 }  // namespace faultbench
+
+namespace faultbench {
+namespace {
+
+TEST(Timeline, TheCasesModelMovesTheSchedule) {
+  // Engage at 2 × 15 N over 900 N/m at 10 mm/s: 0.5 + 33.3 mm / 10 mm/s =
+  // 3.83 s (the defaults: 0.5 + 16.7 mm / 3 mm/s = 6.06 s), so the 8 mm
+  // stripped head fires at 3.83 + 5 s = 8.8 s instead of 11.1 s.
+  json doc = test::ValidCase();
+  doc["model"] = {{"task", {{"engage_force_n", 30}, {"engage_speed_m_per_s", 0.01}}}};
+  const std::string text = DescribeTimeline(test::Parse(doc.dump()), CellParams{}, TaskParams{});
+  EXPECT_TRUE(Contains(text, "2. stripped_head (/faults/1): when the screw has risen 8 mm (estimated t ≈ 8.8 s)"))
+      << text;
+}
+
+}  // namespace
+}  // namespace faultbench

@@ -47,7 +47,8 @@ std::string DescribeTrigger(const Trigger& trigger, const NominalSchedule& sched
 /// (and how the faults change it, for faults whose FaultType has
 /// free_rise_m), faults (trigger, parameters with units), body-region assignments and
 /// controller overrides. Fault types that are not built in are listed with
-/// their raw parameters.
+/// their raw parameters. The case's modelling parameters (Scenario::model, e.g. its
+/// engagement force and speed) are applied over `cell` and `task` first.
 std::string DescribeTimeline(const Scenario& scenario, const CellParams& cell,
                              const TaskParams& task);
 

@@ -22,7 +22,8 @@
 // checksum) are not read. Then one JSON object (keys in fixed order, up to
 // the line that is exactly "}") with the metadata (GoldenMetadata), the
 // window (window_s, window_ticks, windows), the run's metrics, the metric
-// tolerances and the signal list with each signal's unit, tolerance and
+// tolerances, the run's modelling parameters ("model", informational, one
+// line per group; absent in goldens blessed before it) and the signal list with each signal's unit, tolerance and
 // resolution. Then a CSV header `t_s,<sig>_min,<sig>_max,...` in signal-list
 // order, and one row per window: the window's start time and, per signal,
 // the smallest and largest value of the trace's rows in the window (the
