@@ -22,7 +22,8 @@
 // checksum) are not read. Then one JSON object (keys in fixed order, up to
 // the line that is exactly "}") with the metadata (GoldenMetadata), the
 // window (window_s, window_ticks, windows), the run's metrics, the metric
-// tolerances and the signal list with each signal's unit, tolerance and
+// tolerances, the run's modelling parameters ("model", informational, one
+// line per group; absent in goldens blessed before it) and the signal list with each signal's unit, tolerance and
 // resolution. Then a CSV header `t_s,<sig>_min,<sig>_max,...` in signal-list
 // order, and one row per window: the window's start time and, per signal,
 // the smallest and largest value of the trace's rows in the window (the
@@ -80,6 +81,12 @@ struct GoldenMetadata {
   std::string case_sha256;               ///< MUST MATCH: SHA-256 of the case file bytes
   std::string controller_params_sha256;  ///< MUST MATCH: SHA-256 of params.dump()
   std::uint64_t trace_rows = 0;          ///< MUST MATCH
+  /// Informational: the run's effective modelling parameters (the summary's
+  /// "model"; faults/README.md). Never compared: the case hash already
+  /// covers the keys a case sets. Written as the header's "model" object,
+  /// one line per group, after "metric_tolerances"; null (and not written)
+  /// when unknown, e.g. in a golden blessed before the key existed.
+  nlohmann::json model = nullptr;
 };
 
 /// One signal of a golden: its envelope per window.
