@@ -37,6 +37,7 @@
 #include "faultbench/gate/junit.h"
 #include "faultbench/report/manifest.h"
 #include "faultbench/report/report.h"
+#include "faultbench/run/shard.h"
 #include "faultbench/run/suite.h"
 #include "faultbench/sim/demo.h"
 #include "faultbench/sim/world.h"
@@ -436,14 +437,73 @@ int VerifyCommand(const std::filesystem::path& out) {
   return v.problems.empty() ? kExitPass : kExitFail;
 }
 
+// Keeps the runs of `shard` (input errors first, then the items: the order
+// of the run list) and returns the shard's record. The selection works on
+// the final run list, whatever made it, by run label.
+fb::ShardRecord SelectShard(const fb::ShardSpec& shard, const fb::TraceMode trace,
+                            double run_timeout_s, std::vector<fb::RunResult>* input_errors,
+                            std::vector<fb::SuiteItem>* items) {
+  std::vector<std::string> labels, lines;
+  for (const fb::RunResult& e : *input_errors) {
+    labels.push_back(fb::RunLabel(e.case_name, e.controller));
+    lines.push_back(labels.back() + " input-error " + fb::Sha256Hex(e.message));
+  }
+  for (const fb::SuiteItem& item : *items) {
+    labels.push_back(fb::RunLabel(item.scenario.name, item.controller_label));
+    lines.push_back(labels.back() + " " + item.case_sha256 + " " + item.params_sha256);
+  }
+  std::vector<std::string> sorted = labels;
+  std::sort(sorted.begin(), sorted.end());
+  if (const auto d = std::adjacent_find(sorted.begin(), sorted.end()); d != sorted.end()) {
+    throw fb::InputError("run " + *d + " is twice in the run list (a bad case file named like "
+                         "another case?): a shard selects runs by label, which must be unique");
+  }
+  fb::ShardRecord record;
+  record.index = shard.index;
+  record.count = shard.count;
+  record.source = shard.source;
+  record.settings.rule = fb::kShardRule;
+  record.settings.total_runs = static_cast<int>(labels.size());
+  record.settings.run_list_sha256 = fb::RunListSha256(lines);
+  record.settings.trace_mode = fb::TraceModeName(trace);
+  record.settings.run_timeout_s = run_timeout_s;
+  record.settings.build_id = fb::ProgramBuildId();
+  const std::vector<int> assigned = fb::AssignShards(labels, shard.count);
+  std::vector<fb::RunResult> kept_errors;
+  std::vector<fb::SuiteItem> kept_items;
+  for (size_t k = 0; k < labels.size(); ++k) {
+    if (assigned[k] != shard.index) continue;
+    record.positions.push_back(static_cast<int>(k));
+    if (k < input_errors->size()) {
+      kept_errors.push_back((*input_errors)[k]);
+    } else {
+      kept_items.push_back((*items)[k - input_errors->size()]);
+    }
+  }
+  *input_errors = std::move(kept_errors);
+  *items = std::move(kept_items);
+  const std::string which = "shard " + std::to_string(shard.index) + "/" +
+                            std::to_string(shard.count) + " (" + shard.source + ")";
+  if (record.positions.empty()) {
+    std::printf("%s: none of the %zu runs is in this shard (more shards than runs): its summary "
+                "lists no run\n", which.c_str(), labels.size());
+  } else {
+    std::printf("%s: %zu of %zu runs (%s)\n", which.c_str(), record.positions.size(),
+                labels.size(), fb::kShardRule);
+  }
+  return record;
+}
+
 int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int jobs,
                     const std::filesystem::path& golden, bool bless, double run_timeout_s,
-                    fb::TraceMode trace) {
+                    fb::TraceMode trace, const std::optional<fb::ShardSpec>& shard) {
   // Signals first: a SIGTERM while the cases are read also ends with a summary.
   InstallStopHandlers();
   const fb::RunSettings settings;
   std::vector<fb::RunResult> input_errors;
-  const std::vector<fb::SuiteItem> items = BuildItems(sel, settings, &input_errors);
+  std::vector<fb::SuiteItem> items = BuildItems(sel, settings, &input_errors);
+  std::optional<fb::ShardRecord> shard_record;
+  if (shard) shard_record = SelectShard(*shard, trace, run_timeout_s, &input_errors, &items);
   for (const fb::RunResult& e : input_errors) {
     std::cerr << "faultbench: error: " << e.message << "\n";
   }
@@ -480,6 +540,7 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
   const int stop_signal = g_stop_signal;  // one value for the summary and the exit code
   summary.interrupted = stop_signal != 0;
   summary.glibc_tunables = GlibcTunables();
+  summary.shard = shard_record;
   fb::WriteSuiteSummary(out, summary);
   const std::vector<fb::RunResult>& records = summary.runs;
   fb::WriteFileAtomically(out / "junit.xml", fb::JunitXml(records, wall_s));
@@ -551,6 +612,45 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
   return failed > 0 ? kExitFail : kExitPass;
 }
 
+// `faultbench merge`: the exit code is the one `run` gives the merged runs
+// (0 all pass, 1 a verdict failed, 2 a run had bad input, 3 a run errored or
+// a shard was stopped by a signal); a refused merge is 2 (bad input) or 3
+// (I/O) and writes nothing.
+int MergeCommand(const std::vector<std::filesystem::path>& inputs,
+                 const std::filesystem::path& out) {
+  const fb::MergePlan plan = fb::PlanMerge(inputs, out);
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) throw fb::IoError(out.string() + ": cannot create output folder: " + ec.message());
+  LockOutputFolder(out);
+  fb::WriteMerge(plan);
+  const fb::SuiteSummary& summary = plan.summary;
+  if (!summary.blessed) WriteReportCommand(out, {}, false, false);
+  int failed = 0, errors = 0, input_errors = 0;
+  for (const fb::RunResult& r : summary.runs) {
+    failed += r.verdict == fb::Verdict::kFail;
+    errors += r.verdict == fb::Verdict::kError;
+    input_errors += r.input_error;
+    if (r.verdict == fb::Verdict::kPass) continue;
+    std::printf("%-16s %-24s %s\n", r.case_name.c_str(), r.controller.c_str(),
+                fb::VerdictName(r.verdict).c_str());
+    const size_t shown = std::min(r.reasons.size(), kCliReasons);
+    for (size_t i = 0; i < shown; ++i) std::printf("    %s\n", r.reasons[i].c_str());
+    if (r.reasons.size() > shown) {
+      std::printf("    … %zu more in %s\n", r.reasons.size() - shown,
+                  (out / "summary.json").c_str());
+    }
+  }
+  std::printf("merge: %zu runs from %zu shards: %zu pass, %d fail, %d error%s; %s, %s\n",
+              summary.runs.size(), plan.shards.size(),
+              summary.runs.size() - static_cast<size_t>(failed + errors), failed, errors,
+              summary.interrupted ? "; a shard was stopped by a signal" : "",
+              (out / "summary.json").c_str(), (out / "junit.xml").c_str());
+  if (input_errors > 0) return kExitBadInput;
+  if (errors > 0 || summary.interrupted) return kExitInternal;
+  return failed > 0 ? kExitFail : kExitPass;
+}
+
 int ListCommand() {
   std::printf("cases (%s):\n", fb::DefaultCasesDir().c_str());
   for (const auto& f : fb::DefaultCaseFiles()) {
@@ -591,7 +691,12 @@ int main(int argc, char** argv) {
   int jobs = 1;
   double run_timeout_s = fb::kDefaultRunTimeout_s;
   std::string trace_mode = "failed";
+  std::string shard_option;
   auto add_selectors = [&](CLI::App* cmd) {
+    cmd->add_option("--shard", shard_option,
+                    "run only shard i of n (1-based, 1 <= i <= n) of the run list, chosen by "
+                    "run label; without it GTEST_SHARD_INDEX (0-based) and GTEST_TOTAL_SHARDS "
+                    "are used when set; merge the shards with faultbench merge");
     cmd->add_option("--case", sel.cases, "case name or case file (repeatable; default: all shipped)");
     cmd->add_option("--controller", sel.controllers,
                     "built-in controller name, plugin .so path, or NAME=PATH.so to label a "
@@ -633,6 +738,15 @@ int main(int argc, char** argv) {
   report_cmd->add_option("OUT", report_out, "finished output folder")->required();
   report_cmd->add_option("--baseline", report_baseline, "another output folder to compare with");
   report_cmd->add_flag("--pdf", report_pdf, "also print OUT/report.pdf with headless Chromium");
+  std::vector<std::filesystem::path> merge_inputs;
+  std::filesystem::path merge_out;
+  CLI::App* merge_cmd = app.add_subcommand(
+      "merge", "Merge the output folders of every shard of one sharded run (run --shard i/n) "
+               "into one: summary.json, junit.xml, run folders and the report, as one machine "
+               "would have written them; exit code as run's on the merged runs");
+  merge_cmd->add_option("SHARD_OUT", merge_inputs, "the output folder of each shard")->required();
+  merge_cmd->add_option("--out", merge_out, "merged output folder (not inside a shard's)")
+      ->required();
   std::filesystem::path verify_out;
   CLI::App* verify_cmd = app.add_subcommand(
       "verify", "Recompute the SHA-256 manifest of an output folder; exit 1 naming each file "
@@ -654,8 +768,24 @@ int main(int argc, char** argv) {
                              "': must be failed (the default: only runs that fail or error write "
                              "trace.csv), all or none");
       }
-      return RunSuiteCommand(sel, run_out, jobs, golden_dir, static_cast<bool>(*bless_cmd), run_timeout_s, *trace);
+      // As GoogleTest: the status file says this program understands sharding.
+      fb::WriteShardStatusFile(std::getenv("GTEST_SHARD_STATUS_FILE"));
+      std::optional<fb::ShardSpec> shard;
+      const char* gtest_index = std::getenv("GTEST_SHARD_INDEX");
+      const char* gtest_total = std::getenv("GTEST_TOTAL_SHARDS");
+      if (!shard_option.empty() || (*run_cmd ? run_cmd : bless_cmd)->count("--shard") > 0) {
+        shard = fb::ParseShardOption(shard_option);
+        if (gtest_index != nullptr || gtest_total != nullptr) {
+          std::fprintf(stderr, "faultbench: note: --shard %s given: GTEST_SHARD_INDEX and "
+                               "GTEST_TOTAL_SHARDS are ignored\n", shard_option.c_str());
+        }
+      } else {
+        shard = fb::ShardFromGtestVariables(gtest_index, gtest_total);
+      }
+      return RunSuiteCommand(sel, run_out, jobs, golden_dir, static_cast<bool>(*bless_cmd),
+                             run_timeout_s, *trace, shard);
     }
+    if (*merge_cmd) return MergeCommand(merge_inputs, merge_out);
     if (*list_cmd) return ListCommand();
     if (*report_cmd) return WriteReportCommand(report_out, report_baseline, report_pdf, true);
     if (*verify_cmd) return VerifyCommand(verify_out);

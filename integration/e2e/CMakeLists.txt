@@ -14,6 +14,13 @@ faultbench_add_test(trace_modes_test TIER e2e SOURCES trace_modes_test.cpp
   LIBS nlohmann_json::nlohmann_json TIMEOUT 900)
 target_compile_definitions(trace_modes_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>")
 add_dependencies(trace_modes_test faultbench)
+# Shards and merge: one machine against 4 shards merged, field by field; the
+# GoogleTest sharding variables; every refusal of --shard and merge.
+faultbench_add_test(shard_test TIER e2e SOURCES shard_test.cpp
+  LIBS nlohmann_json::nlohmann_json TIMEOUT 900)
+target_compile_definitions(shard_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>"
+  FAULTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(shard_test faultbench)
 # The suite's processes and outputs: time limit, signals, lock, full disk,
 # read-only goldens, duplicate labels, captured output, GLIBC_TUNABLES.
 faultbench_add_test(process_test TIER e2e SOURCES process_test.cpp LIBS nlohmann_json::nlohmann_json

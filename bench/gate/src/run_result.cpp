@@ -421,10 +421,115 @@ RunResult RunResult::FromJson(const json& value, const std::string& source) {
   }
 }
 
+namespace {
+
+json ShardSettingsToJson(const ShardSettings& s, json out) {
+  out["rule"] = s.rule;
+  out["total_runs"] = s.total_runs;
+  out["run_list_sha256"] = s.run_list_sha256;
+  out["trace_mode"] = s.trace_mode;
+  out["run_timeout_s"] = s.run_timeout_s;
+  out["build_id"] = s.build_id;
+  return out;
+}
+
+ShardSettings ShardSettingsFromJson(ObjectReader& r) {
+  ShardSettings s;
+  s.rule = r.String("rule");
+  s.total_runs = r.Integer("total_runs");
+  if (s.total_runs < 0) r.Fail(r.Pointer("total_runs"), json(s.total_runs), "must be >= 0");
+  s.run_list_sha256 = r.String("run_list_sha256");
+  s.trace_mode = r.String("trace_mode");
+  if (!ParseTraceMode(s.trace_mode)) {
+    r.Fail(r.Pointer("trace_mode"), json(s.trace_mode), "must be \"failed\", \"all\" or \"none\"");
+  }
+  s.run_timeout_s = r.Number("run_timeout_s");
+  s.build_id = r.String("build_id");
+  return s;
+}
+
+json ShardToJson(const ShardRecord& s) {
+  return ShardSettingsToJson(s.settings, {{"index", s.index},
+                                          {"count", s.count},
+                                          {"source", s.source},
+                                          {"positions", s.positions}});
+}
+
+// index in 1..count, count >= 1.
+void CheckIndexAndCount(ObjectReader& r, int index, int count) {
+  if (count < 1) r.Fail(r.Pointer("count"), json(count), "must be >= 1");
+  if (index < 1 || index > count) {
+    r.Fail(r.Pointer("index"), json(index), "must be in 1.." + std::to_string(count) + " (1-based)");
+  }
+}
+
+ShardRecord ShardFromJson(const json& value, const std::string& source) {
+  ObjectReader r(value, source, "/shard");
+  ShardRecord s;
+  s.index = r.Integer("index");
+  s.count = r.Integer("count");
+  CheckIndexAndCount(r, s.index, s.count);
+  s.source = r.String("source");
+  s.settings = ShardSettingsFromJson(r);
+  const json& positions = r.Array("positions");
+  for (size_t i = 0; i < positions.size(); ++i) {
+    const json& p = positions[i];
+    const std::string pointer = r.Pointer("positions") + "/" + std::to_string(i);
+    if (!p.is_number_integer()) r.Fail(pointer, p, "must be an integer");
+    const int v = p.get<int>();
+    if (v < 0 || v >= s.settings.total_runs || (!s.positions.empty() && v <= s.positions.back())) {
+      r.Fail(pointer, p, "must be ascending and in 0.." + std::to_string(s.settings.total_runs - 1) +
+                             " (/shard/total_runs - 1)");
+    }
+    s.positions.push_back(v);
+  }
+  r.Finish();
+  return s;
+}
+
+json MergedToJson(const MergeRecord& m) {
+  json shards = json::array();
+  for (const MergedShard& s : m.shards) {
+    shards.push_back({{"index", s.index},
+                      {"folder", s.folder},
+                      {"source", s.source},
+                      {"jobs", s.jobs},
+                      {"wall_s", s.wall_s},
+                      {"runs", s.runs}});
+  }
+  return ShardSettingsToJson(m.settings, {{"count", m.count}, {"shards", shards}});
+}
+
+MergeRecord MergedFromJson(const json& value, const std::string& source) {
+  ObjectReader r(value, source, "/merged");
+  MergeRecord m;
+  m.count = r.Integer("count");
+  if (m.count < 1) r.Fail(r.Pointer("count"), json(m.count), "must be >= 1");
+  m.settings = ShardSettingsFromJson(r);
+  const json& shards = r.Array("shards");
+  for (size_t i = 0; i < shards.size(); ++i) {
+    ObjectReader s(shards[i], source, r.Pointer("shards") + "/" + std::to_string(i));
+    MergedShard out;
+    out.index = s.Integer("index");
+    CheckIndexAndCount(s, out.index, m.count);
+    out.folder = s.String("folder");
+    out.source = s.String("source");
+    out.jobs = s.Integer("jobs");
+    out.wall_s = s.Number("wall_s");
+    out.runs = s.Integer("runs");
+    s.Finish();
+    m.shards.push_back(out);
+  }
+  r.Finish();
+  return m;
+}
+
+}  // namespace
+
 json SuiteSummary::ToJson() const {
   json list = json::array();
   for (const RunResult& r : runs) list.push_back(r.ToJson());
-  return {{"faultbench_version", faultbench_version},
+  json out = {{"faultbench_version", faultbench_version},
           {"git_commit", git_commit},
           {"bullet_version", bullet_version},
           {"compiler", compiler},
@@ -439,6 +544,9 @@ json SuiteSummary::ToJson() const {
           {"interrupted", interrupted},
           {"glibc_tunables", glibc_tunables},
           {"runs", list}};
+  if (shard) out["shard"] = ShardToJson(*shard);
+  if (merged) out["merged"] = MergedToJson(*merged);
+  return out;
 }
 
 SuiteSummary SuiteSummary::FromJson(const json& value, const std::string& source) {
@@ -458,10 +566,20 @@ SuiteSummary SuiteSummary::FromJson(const json& value, const std::string& source
   s.physics_substeps = r.Integer("physics_substeps");
   s.interrupted = r.Bool("interrupted");
   s.glibc_tunables = r.String("glibc_tunables");
+  if (r.Has("shard")) s.shard = ShardFromJson(r.At("shard"), source);
+  if (r.Has("merged")) s.merged = MergedFromJson(r.At("merged"), source);
   const json& runs = r.Array("runs");
   for (size_t i = 0; i < runs.size(); ++i) {
     // Each run's pointers are relative to the run; name the run in the source.
     s.runs.push_back(RunResult::FromJson(runs[i], source + ": /runs/" + std::to_string(i)));
+  }
+  if (s.shard && s.shard->positions.size() != s.runs.size()) {
+    throw InputError(source + ": /shard/positions: " + std::to_string(s.shard->positions.size()) +
+                     " positions for " + std::to_string(s.runs.size()) +
+                     " runs (one per entry of /runs)");
+  }
+  if (s.shard && s.merged) {
+    throw InputError(source + ": /merged: a summary is either one shard (/shard) or merged, not both");
   }
   r.Finish();
   return s;

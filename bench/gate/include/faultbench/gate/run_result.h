@@ -129,6 +129,59 @@ struct RunResult {
   static RunResult FromJson(const nlohmann::json& json, const std::string& source);
 };
 
+/// The settings of a sharded run that every shard of one suite shares (and
+/// `faultbench merge` compares) beyond the suite summary's own provenance.
+struct ShardSettings {
+  /// The selection rule, in words (one rule today: kShardRule in
+  /// faultbench/run/shard.h).
+  std::string rule;
+  /// Runs in the full run list, before selection.
+  int total_runs = 0;
+  /// SHA-256 over the full run list: one line per run, in list order,
+  /// "<case>/<controller> <case file SHA-256> <parameters SHA-256>" (a run
+  /// with bad input: "<case>/<controller> input-error <SHA-256 of its
+  /// message>"): equal for shards of one command on one case set.
+  std::string run_list_sha256;
+  /// --trace and --run-timeout of the shard.
+  std::string trace_mode;
+  double run_timeout_s = 0.0;
+  /// GNU build id of the faultbench binary (hex; empty if it has none).
+  std::string build_id;
+};
+
+/// The shard a `run`/`bless` ran (`--shard i/n`, or GTEST_SHARD_INDEX /
+/// GTEST_TOTAL_SHARDS): absent when the whole run list ran.
+struct ShardRecord {
+  /// 1-based, as `--shard i/n` (GTEST_SHARD_INDEX + 1).
+  int index = 1;
+  int count = 1;
+  /// "--shard" or "GTEST_SHARD_INDEX/GTEST_TOTAL_SHARDS".
+  std::string source;
+  ShardSettings settings;
+  /// Position (0-based) in the full run list of each of this shard's runs,
+  /// ascending: one per entry of `runs`, in the same order.
+  std::vector<int> positions;
+};
+
+/// One input of `faultbench merge`.
+struct MergedShard {
+  int index = 1;
+  std::string folder;
+  std::string source;
+  int jobs = 1;
+  double wall_s = 0.0;
+  int runs = 0;
+};
+
+/// How a merged output folder was made (`faultbench merge`): absent
+/// otherwise.
+struct MergeRecord {
+  int count = 1;
+  ShardSettings settings;
+  /// In shard order (1..count).
+  std::vector<MergedShard> shards;
+};
+
 /// The suite summary (OUT/summary.json): provenance, settings and runs.
 struct SuiteSummary {
   std::string faultbench_version, git_commit, bullet_version, compiler;
@@ -143,6 +196,10 @@ struct SuiteSummary {
   /// GLIBC_TUNABLES the bench ran with (it re-executes itself to pin libm's
   /// code path; bench/README.md "Determinism").
   std::string glibc_tunables;
+  /// Set for one shard of a sharded run (JSON key "shard", only then).
+  std::optional<ShardRecord> shard;
+  /// Set for a folder made by `faultbench merge` (JSON key "merged", only then).
+  std::optional<MergeRecord> merged;
   std::vector<RunResult> runs;
 
   nlohmann::json ToJson() const;
