@@ -112,6 +112,39 @@ SuiteSummary Suite() {
   return s;
 }
 
+ShardSettings Settings() {
+  ShardSettings s;
+  s.rule = "round-robin";
+  s.total_runs = 9;
+  s.run_list_sha256 = std::string(64, 'b');
+  s.trace_mode = "failed";
+  s.run_timeout_s = 300.0;
+  s.build_id = "4581d53d";
+  return s;
+}
+
+// Suite() as shard 2 of 3: its 4 runs at positions 1, 4, 6, 8 of 9.
+SuiteSummary Sharded() {
+  SuiteSummary s = Suite();
+  ShardRecord& r = s.shard.emplace();
+  r.index = 2;
+  r.count = 3;
+  r.source = "--shard";
+  r.settings = Settings();
+  r.positions = {1, 4, 6, 8};
+  return s;
+}
+
+SuiteSummary Merged() {
+  SuiteSummary s = Suite();
+  MergeRecord& m = s.merged.emplace();
+  m.count = 2;
+  m.settings = Settings();
+  m.shards = {{1, "out/s1", "--shard", 2, 3.5, 3},
+              {2, "out/s2", "GTEST_SHARD_INDEX/GTEST_TOTAL_SHARDS", 1, 2.25, 1}};
+  return s;
+}
+
 std::vector<std::string> Keys(const json& object) {
   std::vector<std::string> keys;
   for (auto it = object.begin(); it != object.end(); ++it) keys.push_back(it.key());
@@ -178,6 +211,82 @@ TEST(RunResult, RoundTripsThroughJson) {
   EXPECT_FALSE(back.metrics->impact_force_after_push_n.has_value());
   const SuiteSummary suite = Suite();
   EXPECT_EQ(SuiteSummary::FromJson(suite.ToJson(), "summary.json").ToJson(), suite.ToJson());
+}
+
+TEST(SuiteSummary, ShardAndMergeRecordsRoundTripAndAreWrittenOnlyWhenSet) {
+  EXPECT_FALSE(Suite().ToJson().contains("shard"));
+  EXPECT_FALSE(Suite().ToJson().contains("merged"));
+  const json sharded = Sharded().ToJson();
+  EXPECT_EQ(sharded.at("shard"),
+            (json{{"index", 2}, {"count", 3}, {"source", "--shard"}, {"positions", {1, 4, 6, 8}},
+                  {"rule", "round-robin"}, {"total_runs", 9},
+                  {"run_list_sha256", std::string(64, 'b')}, {"trace_mode", "failed"},
+                  {"run_timeout_s", 300.0}, {"build_id", "4581d53d"}}));
+  EXPECT_EQ(SuiteSummary::FromJson(sharded, "s").ToJson(), sharded);
+  const SuiteSummary back = SuiteSummary::FromJson(sharded, "s");
+  EXPECT_EQ(back.shard->positions, (std::vector<int>{1, 4, 6, 8}));
+  EXPECT_EQ(back.shard->settings.run_list_sha256, std::string(64, 'b'));
+  const json merged = Merged().ToJson();
+  EXPECT_EQ(merged.at("merged").at("shards")[1],
+            (json{{"index", 2}, {"folder", "out/s2"},
+                  {"source", "GTEST_SHARD_INDEX/GTEST_TOTAL_SHARDS"}, {"jobs", 1},
+                  {"wall_s", 2.25}, {"runs", 1}}));
+  EXPECT_EQ(SuiteSummary::FromJson(merged, "s").ToJson(), merged);
+}
+
+std::string SuiteError(const json& j) {
+  try {
+    SuiteSummary::FromJson(j, "out/summary.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(SuiteSummary, BadShardRecordsNameThePointerAndWhatIsAllowed) {
+  json j = Sharded().ToJson();
+  j["shard"]["index"] = 0;
+  EXPECT_EQ(SuiteError(j), "out/summary.json: /shard/index: must be in 1..3 (1-based), got a number 0");
+  j = Sharded().ToJson();
+  j["shard"]["index"] = 4;
+  EXPECT_EQ(SuiteError(j), "out/summary.json: /shard/index: must be in 1..3 (1-based), got a number 4");
+  j = Sharded().ToJson();
+  j["shard"]["count"] = 0;
+  EXPECT_EQ(SuiteError(j), "out/summary.json: /shard/count: must be >= 1, got a number 0");
+  j = Sharded().ToJson();
+  j["shard"]["positions"] = {1, 4, 4, 8};
+  EXPECT_EQ(SuiteError(j),
+            "out/summary.json: /shard/positions/2: must be ascending and in 0..8 (/shard/total_runs "
+            "- 1), got a number 4");
+  j = Sharded().ToJson();
+  j["shard"]["positions"] = {1, 4, 6, 9};
+  EXPECT_EQ(SuiteError(j),
+            "out/summary.json: /shard/positions/3: must be ascending and in 0..8 (/shard/total_runs "
+            "- 1), got a number 9");
+  j = Sharded().ToJson();
+  j["shard"]["positions"] = {1, 4, 6};
+  EXPECT_EQ(SuiteError(j),
+            "out/summary.json: /shard/positions: 3 positions for 4 runs (one per entry of /runs)");
+  j = Sharded().ToJson();
+  j["shard"]["trace_mode"] = "some";
+  EXPECT_EQ(SuiteError(j),
+            "out/summary.json: /shard/trace_mode: must be \"failed\", \"all\" or \"none\", got a "
+            "string \"some\"");
+  j = Sharded().ToJson();
+  j["shard"]["colour"] = "red";
+  EXPECT_NE(SuiteError(j).find("out/summary.json: /shard/colour: unknown key; allowed here: "),
+            std::string::npos);
+  j = Sharded().ToJson();
+  j["shard"].erase("build_id");
+  EXPECT_EQ(SuiteError(j), "out/summary.json: /shard/build_id: missing (required)");
+  j = Sharded().ToJson();
+  j["merged"] = Merged().ToJson().at("merged");
+  EXPECT_EQ(SuiteError(j),
+            "out/summary.json: /merged: a summary is either one shard (/shard) or merged, not both");
+  j = Merged().ToJson();
+  j["merged"]["shards"][1]["index"] = 3;
+  EXPECT_EQ(SuiteError(j),
+            "out/summary.json: /merged/shards/1/index: must be in 1..2 (1-based), got a number 3");
 }
 
 std::string FromJsonError(const json& j) {
@@ -324,6 +433,8 @@ TEST(SummarySchema, AcceptsWhatTheBenchWrites) {
   for (const RunResult& r : Suite().runs) runs.push_back(r.ToJson());
   const Validation run = Validate("--run", runs);
   EXPECT_EQ(run.exit_code, 0) << run.output;
+  const Validation shards = Validate("--suite", {Sharded().ToJson(), Merged().ToJson()});
+  EXPECT_EQ(shards.exit_code, 0) << shards.output;
   EXPECT_NE(run.output.find("validate_summary: 4 documents, 0 invalid"), std::string::npos)
       << run.output;
 }
@@ -363,6 +474,18 @@ TEST(SummarySchema, RejectsMissingKeysWrongVerdictsAndStrayKeys) {
   j = Suite().ToJson();
   j["runs"][0]["status"] = "crashed";
   suites.push_back({"wrong status", j, "/runs/0/status: 'crashed' is not one of"});
+  j = Sharded().ToJson();
+  j["shard"]["index"] = 0;
+  suites.push_back({"shard index 0", j, "/shard/index: 0 is less than the minimum of 1"});
+  j = Sharded().ToJson();
+  j["shard"].erase("run_list_sha256");
+  suites.push_back({"shard without its run list", j, "/shard: 'run_list_sha256' is a required property"});
+  j = Sharded().ToJson();
+  j["shard"]["colour"] = "red";
+  suites.push_back({"stray shard key", j, "/shard: Unevaluated properties are not allowed ('colour'"});
+  j = Merged().ToJson();
+  j["merged"]["shards"][0].erase("folder");
+  suites.push_back({"merged shard without folder", j, "/merged/shards/0: 'folder' is a required property"});
   ExpectRejected("--suite", suites);
 
   std::vector<Bad> runs;
