@@ -116,6 +116,16 @@ class ShardMerge : public ::testing::Test {
                "task_expectations": {"screw_removed": "not_checked"}})";
     std::ofstream(dir_ / "broken.json") << R"({"name": "broken", "duration_s": -1})";
     golden_ = (dir_ / "golden").string();
+    // List order (bad input first, then short2 before short) is not the
+    // sorted order the rule deals from.
+    cases_ = "--case " + (dir_ / "broken.json").string() + " --case " +
+             (dir_ / "short2.json").string() + " --case " + (dir_ / "short.json").string() +
+             " --golden " + golden_;
+  }
+
+  // The one-machine run and the 4 shards, merged (only the test that
+  // compares them runs the simulations: each ctest test is its own process).
+  static void RunFullSuite() {
     const Result bless = Faultbench("bless --case " + (dir_ / "short.json").string() +
                                         " --golden " + golden_ + " --out " +
                                         (dir_ / "bless").string() + " --jobs 2",
@@ -126,11 +136,6 @@ class ShardMerge : public ::testing::Test {
       fs::copy_file(dir_ / "golden/short" / (std::string(c) + ".golden"),
                     dir_ / "golden/short2" / (std::string(c) + ".golden"));
     }
-    // List order (bad input first, then short2 before short) is not the
-    // sorted order the rule deals from.
-    cases_ = "--case " + (dir_ / "broken.json").string() + " --case " +
-             (dir_ / "short2.json").string() + " --case " + (dir_ / "short.json").string() +
-             " --golden " + golden_;
     one_ = Faultbench("run " + cases_ + " --jobs 2 --out " + One().string(), dir_ / "one.log");
     for (int i = 1; i <= 4; ++i) {
       const std::string jobs = i == 1 ? " --jobs 1" : " --jobs 2";
@@ -172,14 +177,17 @@ const std::vector<std::string> kLabels = {
     "short2/cartesian_impedance", "short2/energy_aware_impedance", "short2/hybrid_force_impedance",
     "short/cartesian_impedance",  "short/energy_aware_impedance",  "short/hybrid_force_impedance"};
 
-TEST_F(ShardMerge, EachShardHoldsTheRunsTheRuleGivesIt) {
+// Each shard holds the runs the rule gives it, at their list positions.
+void ExpectShardsAsTheRuleSays(const fs::path& dir_, const std::vector<Result>& shards_,
+                               const Result& one_, const fs::path& one,
+                               const std::function<fs::path(int)>& Shard) {
   EXPECT_EQ(one_.exit_code, 2) << one_.output;  // the bad case file
-  const json one = ReadJson(One() / "summary.json");
-  ASSERT_EQ(one.at("runs").size(), 9u);
-  EXPECT_FALSE(one.contains("shard"));
+  const json summary = ReadJson(one / "summary.json");
+  ASSERT_EQ(summary.at("runs").size(), 9u);
+  EXPECT_FALSE(summary.contains("shard"));
   std::string list;
   for (const std::string& l : kLabels) list += l + " ";
-  EXPECT_EQ(Labels(one), list);
+  EXPECT_EQ(Labels(summary), list);
   const std::map<std::string, int> expected = PythonShards(dir_, kLabels, 4);
   ASSERT_EQ(expected.size(), 9u);
   for (int i = 1; i <= 4; ++i) {
@@ -250,6 +258,8 @@ std::string WithoutTimes(const std::string& xml) {
 }
 
 TEST_F(ShardMerge, MergedEqualsTheOneMachineRun) {
+  RunFullSuite();
+  ExpectShardsAsTheRuleSays(dir_, shards_, one_, One(), &Shard);
   // The merged exit code is the one-machine one (bad input: 2).
   EXPECT_EQ(merge_.exit_code, one_.exit_code) << merge_.output;
   EXPECT_NE(merge_.output.find("merge: 9 runs from 4 shards: 3 pass, 3 fail, 3 error; "),
@@ -424,13 +434,27 @@ fs::path CopyShard(const fs::path& from, const fs::path& to,
 }
 
 TEST_F(ShardMerge, MergeRefusesWhatWouldNotEqualTheOneMachineRun) {
+  // Small shards: broken/cartesian_impedance (bad input) in shard 1/2,
+  // short/cartesian_impedance (no golden: fail, its trace kept) in shard 2/2.
+  const std::string small = "--case " + (dir_ / "broken.json").string() + " --case " +
+                            (dir_ / "short.json").string() +
+                            " --controller cartesian_impedance --golden " +
+                            (dir_ / "no_golden").string();
+  const fs::path s1 = dir_ / "small1", s2 = dir_ / "small2";
+  EXPECT_EQ(Faultbench("run " + small + " --shard 1/2 --out " + s1.string(), dir_ / "s1.log").exit_code, 2);
+  EXPECT_EQ(Faultbench("run " + small + " --shard 2/2 --out " + s2.string(), dir_ / "s2.log").exit_code, 1);
   const fs::path out = dir_ / "refused_merge";
   auto merge = [&](const std::vector<fs::path>& inputs, const fs::path& to) {
     std::string args = "merge";
     for (const fs::path& p : inputs) args += " " + p.string();
     return Faultbench(args + " --out " + to.string(), dir_ / "refused_merge.log");
   };
-  const fs::path s1 = Shard(1), s2 = Shard(2), s3 = Shard(3), s4 = Shard(4);
+  // They merge (a fail and a bad input: exit 2), and the result is no shard.
+  const fs::path merged = dir_ / "small_merged";
+  const Result ok = merge({s2, s1}, merged);
+  EXPECT_EQ(ok.exit_code, 2) << ok.output;
+  EXPECT_EQ(Labels(ReadJson(merged / "summary.json")),
+            "broken/cartesian_impedance short/cartesian_impedance ");
   const std::string s1_summary = (s1 / "summary.json").string();
   // Shards of different commits, binaries, settings, case sets.
   const std::vector<std::tuple<std::string, json, std::string, std::string>> edits = {
@@ -447,38 +471,39 @@ TEST_F(ShardMerge, MergeRefusesWhatWouldNotEqualTheOneMachineRun) {
       s[json::json_pointer(pointer)] = value;
     });
     const json original = ReadJson(s1 / "summary.json").at(json::json_pointer(pointer));
-    ExpectRefused(merge({s1, copy, s3, s4}, out),
+    ExpectRefused(merge({s1, copy}, out),
                   (copy / "summary.json").string() + ": " + pointer + " = " + shown + ", but " +
                       s1_summary + " has " + original.dump() + ": shards of different " + kind +
                       " cannot be merged (run every shard of one suite with the same binary, "
                       "commit, settings and cases)",
                   out);
   }
-  // A real shard of another run list: only the bad case file, 3 runs.
+  // A real shard of another run list: the bad case file alone, 3 controllers.
   const fs::path other = dir_ / "other_list";
   const Result o = Faultbench("run --case " + (dir_ / "broken.json").string() + " --golden " +
-                                  golden_ + " --shard 2/4 --out " + other.string(),
+                                  (dir_ / "no_golden").string() + " --shard 2/2 --out " +
+                                  other.string(),
                               dir_ / "other_list.log");
   EXPECT_EQ(o.exit_code, 2) << o.output;
-  ExpectRefused(merge({s1, other, s3, s4}, out),
+  ExpectRefused(merge({s1, other}, out),
                 (other / "summary.json").string() + ": /shard/total_runs = 3, but " + s1_summary +
-                    " has 9: shards of different case sets (run lists) cannot be merged (run "
+                    " has 2: shards of different case sets (run lists) cannot be merged (run "
                     "every shard of one suite with the same binary, commit, settings and cases)",
                 out);
   // A run in two shards (a copy of shard 1).
   const fs::path copy1 = CopyShard(s1, dir_ / "copy1");
-  ExpectRefused(merge({s1, copy1, s2, s3, s4}, out),
-                "run broken/cartesian_impedance is in both " + s1.string() + " (shard 1/4) and " +
-                    copy1.string() + " (shard 1/4): a run must come from one shard only",
+  ExpectRefused(merge({s1, copy1, s2}, out),
+                "run broken/cartesian_impedance is in both " + s1.string() + " (shard 1/2) and " +
+                    copy1.string() + " (shard 1/2): a run must come from one shard only",
                 out);
   // A shard missing.
-  ExpectRefused(merge({s1, s2, s4}, out),
-                "shard 3/4 is missing: merge needs the output folder of every shard 1..4 (given: "
-                "1/4 " + s1.string() + ", 2/4 " + s2.string() + ", 4/4 " + s4.string() + ")",
+  ExpectRefused(merge({s1}, out),
+                "shard 2/2 is missing: merge needs the output folder of every shard 1..2 (given: "
+                "1/2 " + s1.string() + ")",
                 out);
   // One shard given twice: two copies of an empty shard.
   const fs::path e1 = dir_ / "empty_a", e2 = dir_ / "empty_b";
-  ASSERT_EQ(Faultbench("run " + cases_ + " --out " + e1.string() + " --shard 10/12",
+  ASSERT_EQ(Faultbench("run " + small + " --out " + e1.string() + " --shard 10/12",
                        dir_ / "empty_a.log").exit_code, 0);
   CopyShard(e1, e2);
   ExpectRefused(merge({e1, e2}, out),
@@ -492,30 +517,33 @@ TEST_F(ShardMerge, MergeRefusesWhatWouldNotEqualTheOneMachineRun) {
   // Runs in a shard the rule does not give them (shards 1 and 2 swapped).
   const fs::path swap1 = CopyShard(s1, dir_ / "swap1", [](json& s) { s["shard"]["index"] = 2; });
   const fs::path swap2 = CopyShard(s2, dir_ / "swap2", [](json& s) { s["shard"]["index"] = 1; });
-  ExpectRefused(merge({swap1, swap2, s3, s4}, out),
+  ExpectRefused(merge({swap1, swap2}, out),
                 "run broken/cartesian_impedance is in " + swap1.string() +
-                    " (shard 2/4), but the rule (" +
+                    " (shard 2/2), but the rule (" +
                     ReadJson(s1 / "summary.json").at("shard").at("rule").get<std::string>() +
-                    ") gives it to shard 1/4",
+                    ") gives it to shard 1/2",
                 out);
   // MERGED inside an input, or holding one.
-  ExpectRefused(merge({s1, s2, s3, s4}, s1 / "merged"),
+  ExpectRefused(merge({s1, s2}, s1 / "merged"),
                 "--out " + (s1 / "merged").string() + ": inside the input folder " + s1.string() +
                     " (or the same folder): merge into a folder of its own",
                 s1 / "merged");
-  ExpectRefused(merge({s1, s2, s3, s4}, dir_),
+  ExpectRefused(merge({s1, s2}, dir_),
                 "--out " + dir_.string() + ": holds the input folder " + s1.string() +
                     ": merge into a folder that holds no shard (merging removes the earlier "
                     "results in it)",
                 dir_);
   // Not a shard; already merged; not a folder; not finished.
-  ExpectRefused(merge({One()}, out),
-                (One() / "summary.json").string() +
+  const fs::path whole = dir_ / "whole";
+  EXPECT_EQ(Faultbench("run --case " + (dir_ / "broken.json").string() + " --out " + whole.string(),
+                       dir_ / "whole.log").exit_code, 2);
+  ExpectRefused(merge({whole}, out),
+                (whole / "summary.json").string() +
                     ": /shard: missing: not the output of one shard (faultbench run --shard i/n, "
                     "or GTEST_SHARD_INDEX and GTEST_TOTAL_SHARDS); nothing to merge",
                 out);
-  ExpectRefused(merge({Merged()}, out),
-                (Merged() / "summary.json").string() +
+  ExpectRefused(merge({merged}, out),
+                (merged / "summary.json").string() +
                     ": /merged: already made by faultbench merge; merge the shards' own output "
                     "folders",
                 out);
@@ -528,40 +556,53 @@ TEST_F(ShardMerge, MergeRefusesWhatWouldNotEqualTheOneMachineRun) {
                 (dir_ / "blank").string() + ": not a finished faultbench output folder: " +
                     (dir_ / "blank/summary.json").string() + " is missing",
                 out);
-  const fs::path no_junit = CopyShard(s4, dir_ / "no_junit");
+  const fs::path no_junit = CopyShard(s2, dir_ / "no_junit");
   fs::remove(no_junit / "junit.xml");
-  ExpectRefused(merge({s1, s2, s3, no_junit}, out),
+  ExpectRefused(merge({s1, no_junit}, out),
                 no_junit.string() + ": not a finished faultbench output folder: " +
                     (no_junit / "junit.xml").string() + " is missing",
                 out);
-  const fs::path no_plot = CopyShard(s4, dir_ / "no_plot");
+  const fs::path junit = CopyShard(s2, dir_ / "junit");
+  std::ofstream(junit / "junit.xml", std::ios::app) << "<!-- -->\n";
+  ExpectRefused(merge({s1, junit}, out),
+                (junit / "junit.xml").string() + ": differs from the JUnit of " +
+                    (junit / "summary.json").string() +
+                    " (the output folder was changed after the run)",
+                out);
+  const fs::path no_plot = CopyShard(s2, dir_ / "no_plot");
   fs::remove(no_plot / "short/cartesian_impedance/plot.csv");
-  ExpectRefused(merge({s1, s2, s3, no_plot}, out),
+  ExpectRefused(merge({s1, no_plot}, out),
                 no_plot.string() + ": not a finished faultbench output folder: " +
                     (no_plot / "short/cartesian_impedance/plot.csv").string() +
                     " is missing (run short/cartesian_impedance)",
                 out);
-  const fs::path changed = CopyShard(s4, dir_ / "changed");
+  const fs::path no_trace = CopyShard(s2, dir_ / "no_trace");
+  fs::remove(no_trace / "short/cartesian_impedance/trace.csv");
+  ExpectRefused(merge({s1, no_trace}, out),
+                no_trace.string() + ": not a finished faultbench output folder: " +
+                    (no_trace / "short/cartesian_impedance/trace.csv").string() +
+                    " is missing (run short/cartesian_impedance)",
+                out);
+  const fs::path changed = CopyShard(s2, dir_ / "changed");
   {
     json r = ReadJson(changed / "short/cartesian_impedance/summary.json");
-    r["verdict"] = "fail";
+    r["verdict"] = "pass";
     std::ofstream(changed / "short/cartesian_impedance/summary.json") << r.dump(2) << "\n";
   }
-  ExpectRefused(merge({s1, s2, s3, changed}, out),
+  ExpectRefused(merge({s1, changed}, out),
                 (changed / "short/cartesian_impedance/summary.json").string() + ": differs from " +
                     (changed / "summary.json").string() +
-                    " /runs/1 (the output folder was changed after the run)",
+                    " /runs/0 (the output folder was changed after the run)",
                 out);
-  // Still being written: another process holds its lock.
-  const fs::path locked = CopyShard(s4, dir_ / "locked");
+  // Still being written: another process holds its lock (flock locks belong
+  // to the open file: the merge, a child of this test, sees it held).
+  const fs::path locked = CopyShard(s2, dir_ / "locked");
   const int fd = ::open((locked / ".faultbench.lock").c_str(), O_RDWR);
   ASSERT_GE(fd, 0);
   ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
   ASSERT_EQ(::ftruncate(fd, 0), 0);
   ASSERT_EQ(::write(fd, "4242\n", 5), 5);
-  // flock locks belong to the open file: a child process of this test
-  // (the merge) sees it held.
-  ExpectRefused(merge({s1, s2, s3, locked}, out),
+  ExpectRefused(merge({s1, locked}, out),
                 locked.string() + ": not a finished faultbench output folder: a faultbench (pid "
                 "4242) is still writing it (it holds " + (locked / ".faultbench.lock").string() +
                 "); merge it when that run has ended",
