@@ -127,12 +127,16 @@ Shard ReadShard(const fs::path& dir) {
 
 // `inner` is `outer` or below it (both made absolute and normal, symbolic
 // links resolved where they exist).
+fs::path Resolved(const fs::path& p) {
+  fs::path r = fs::weakly_canonical(fs::absolute(p)).lexically_normal();
+  if (r.filename().empty() && r.has_parent_path()) r = r.parent_path();  // a trailing separator
+  return r;
+}
+
 bool IsWithin(const fs::path& inner, const fs::path& outer) {
-  const fs::path a = fs::weakly_canonical(fs::absolute(inner)).lexically_normal();
-  const fs::path b = fs::weakly_canonical(fs::absolute(outer)).lexically_normal();
+  const fs::path a = Resolved(inner), b = Resolved(outer);
   auto ai = a.begin();
   for (auto bi = b.begin(); bi != b.end(); ++bi, ++ai) {
-    if (bi->empty()) continue;  // a trailing separator
     if (ai == a.end() || *ai != *bi) return false;
   }
   return true;
