@@ -1,5 +1,5 @@
 // Shards and merge end to end, through the `faultbench` binary: one run of a
-// short suite on one machine against the same command in 4 shards (one of
+// short suite on one machine against the same command in 3 shards (one of
 // them chosen by the GoogleTest variables) merged, compared field by field;
 // the shard each run lands in against an independent computation of the
 // rule (python3's sorted()); an empty shard; the status file; and every
@@ -14,6 +14,7 @@
 #include <functional>
 #include <map>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -88,9 +89,11 @@ std::string Labels(const json& summary) {
 
 // A short suite: two 2 s cases (short passes against its golden; short2 is
 // compared with short's goldens and fails with an unapproved golden and a
-// trace) and a bad case file (3 input errors), x 3 controllers = 9 runs.
-// Run once on one machine (--jobs 2) and as 4 shards (--jobs 1, 2, 2, 2;
-// shard 2 through the GoogleTest variables), merged.
+// trace) and a bad case file, x 3 controllers and an unknown one = 12 runs
+// (6 of them bad input). Four controllers per case, so that the 3 shards
+// do not simply split by controller. Run once on one machine (--jobs 2) and
+// as 3 shards (--jobs 1, 2, 2; shard 2 through the GoogleTest variables),
+// merged.
 class ShardMerge : public ::testing::Test {
  protected:
   static fs::path dir_;
@@ -120,10 +123,12 @@ class ShardMerge : public ::testing::Test {
     // sorted order the rule deals from.
     cases_ = "--case " + (dir_ / "broken.json").string() + " --case " +
              (dir_ / "short2.json").string() + " --case " + (dir_ / "short.json").string() +
-             " --golden " + golden_;
+             " --controller cartesian_impedance --controller energy_aware_impedance"
+             " --controller hybrid_force_impedance --controller no_such_controller --golden " +
+             golden_;
   }
 
-  // The one-machine run and the 4 shards, merged (only the test that
+  // The one-machine run and the 3 shards, merged (only the test that
   // compares them runs the simulations: each ctest test is its own process).
   static void RunFullSuite() {
     const Result bless = Faultbench("bless --case " + (dir_ / "short.json").string() +
@@ -137,22 +142,22 @@ class ShardMerge : public ::testing::Test {
                     dir_ / "golden/short2" / (std::string(c) + ".golden"));
     }
     one_ = Faultbench("run " + cases_ + " --jobs 2 --out " + One().string(), dir_ / "one.log");
-    for (int i = 1; i <= 4; ++i) {
+    for (int i = 1; i <= 3; ++i) {
       const std::string jobs = i == 1 ? " --jobs 1" : " --jobs 2";
       const std::string out = " --out " + Shard(i).string();
       if (i == 2) {
         shards_.push_back(Faultbench("run " + cases_ + jobs + out, dir_ / "shard2.log",
-                                     "GTEST_SHARD_INDEX=1 GTEST_TOTAL_SHARDS=4 "
+                                     "GTEST_SHARD_INDEX=1 GTEST_TOTAL_SHARDS=3 "
                                      "GTEST_SHARD_STATUS_FILE=" + (dir_ / "status").string()));
       } else {
         shards_.push_back(Faultbench("run " + cases_ + jobs + out + " --shard " +
-                                         std::to_string(i) + "/4",
+                                         std::to_string(i) + "/3",
                                      dir_ / ("shard" + std::to_string(i) + ".log")));
       }
     }
     // Given out of order: merge orders by shard.
     merge_ = Faultbench("merge " + Shard(3).string() + " " + Shard(1).string() + " " +
-                            Shard(4).string() + " " + Shard(2).string() + " --out " +
+                            Shard(2).string() + " --out " +
                             Merged().string(),
                         dir_ / "merge.log");
   }
@@ -172,8 +177,10 @@ std::string ShardMerge::cases_, ShardMerge::golden_;
 Result ShardMerge::one_, ShardMerge::merge_;
 std::vector<Result> ShardMerge::shards_;
 
+// The run list: bad input first (as BuildItems finds it), then the runs.
 const std::vector<std::string> kLabels = {
     "broken/cartesian_impedance", "broken/energy_aware_impedance", "broken/hybrid_force_impedance",
+    "broken/no_such_controller",  "short2/no_such_controller",     "short/no_such_controller",
     "short2/cartesian_impedance", "short2/energy_aware_impedance", "short2/hybrid_force_impedance",
     "short/cartesian_impedance",  "short/energy_aware_impedance",  "short/hybrid_force_impedance"};
 
@@ -183,20 +190,20 @@ void ExpectShardsAsTheRuleSays(const fs::path& dir_, const std::vector<Result>& 
                                const std::function<fs::path(int)>& Shard) {
   EXPECT_EQ(one_.exit_code, 2) << one_.output;  // the bad case file
   const json summary = ReadJson(one / "summary.json");
-  ASSERT_EQ(summary.at("runs").size(), 9u);
+  ASSERT_EQ(summary.at("runs").size(), 12u);
   EXPECT_FALSE(summary.contains("shard"));
   std::string list;
   for (const std::string& l : kLabels) list += l + " ";
   EXPECT_EQ(Labels(summary), list);
-  const std::map<std::string, int> expected = PythonShards(dir_, kLabels, 4);
-  ASSERT_EQ(expected.size(), 9u);
-  for (int i = 1; i <= 4; ++i) {
+  const std::map<std::string, int> expected = PythonShards(dir_, kLabels, 3);
+  ASSERT_EQ(expected.size(), 12u);
+  for (int i = 1; i <= 3; ++i) {
     const json s = ReadJson(Shard(i) / "summary.json");
     const json& shard = s.at("shard");
     EXPECT_EQ(shard.at("index"), i);
-    EXPECT_EQ(shard.at("count"), 4);
+    EXPECT_EQ(shard.at("count"), 3);
     EXPECT_EQ(shard.at("source"), i == 2 ? "GTEST_SHARD_INDEX/GTEST_TOTAL_SHARDS" : "--shard");
-    EXPECT_EQ(shard.at("total_runs"), 9);
+    EXPECT_EQ(shard.at("total_runs"), 12);
     EXPECT_EQ(shard.at("trace_mode"), "failed");
     EXPECT_EQ(shard.at("run_timeout_s"), 300.0);
     EXPECT_TRUE(std::regex_match(shard.at("build_id").get<std::string>(), std::regex("[0-9a-f]{40}")))
@@ -214,22 +221,21 @@ void ExpectShardsAsTheRuleSays(const fs::path& dir_, const std::vector<Result>& 
     }
     EXPECT_EQ(Labels(s), want) << "shard " << i;
     EXPECT_EQ(shard.at("positions"), positions) << "shard " << i;
-    // Balanced: 9 runs over 4 shards are 3, 2, 2, 2.
-    EXPECT_EQ(s.at("runs").size(), i == 1 ? 3u : 2u);
+    // Balanced: 12 runs over 3 shards are 4 each, and no shard is one controller.
+    EXPECT_EQ(s.at("runs").size(), 4u);
+    std::set<std::string> controllers;
+    for (const json& r : s.at("runs")) controllers.insert(r.at("controller").get<std::string>());
+    EXPECT_GT(controllers.size(), 1u) << "shard " << i;
     const auto v = faultbench::testing::ValidateSummaryFolder(Shard(i));
     EXPECT_EQ(v.exit_code, 0) << v.output;
-    EXPECT_NE(shards_[i - 1].output.find("shard " + std::to_string(i) + "/4 (" +
+    EXPECT_NE(shards_[i - 1].output.find("shard " + std::to_string(i) + "/3 (" +
                                          shard.at("source").get<std::string>() + "): " +
-                                         std::to_string(s.at("runs").size()) + " of 9 runs ("),
+                                         std::to_string(s.at("runs").size()) + " of 12 runs ("),
               std::string::npos)
         << shards_[i - 1].output;
   }
-  // Shard 4 holds short/cartesian_impedance (pass) and short2/energy_aware_impedance (fail):
-  // exit 1; the others each hold a bad-input run: exit 2.
-  EXPECT_EQ(shards_[0].exit_code, 2) << shards_[0].output;
-  EXPECT_EQ(shards_[1].exit_code, 2) << shards_[1].output;
-  EXPECT_EQ(shards_[2].exit_code, 2) << shards_[2].output;
-  EXPECT_EQ(shards_[3].exit_code, 1) << shards_[3].output;
+  // Every shard holds a bad-input run: exit 2.
+  for (const Result& r : shards_) EXPECT_EQ(r.exit_code, 2) << r.output;
   // As GoogleTest, the bench creates GTEST_SHARD_STATUS_FILE.
   EXPECT_TRUE(fs::exists(dir_ / "status"));
 }
@@ -262,7 +268,7 @@ TEST_F(ShardMerge, MergedEqualsTheOneMachineRun) {
   ExpectShardsAsTheRuleSays(dir_, shards_, one_, One(), &Shard);
   // The merged exit code is the one-machine one (bad input: 2).
   EXPECT_EQ(merge_.exit_code, one_.exit_code) << merge_.output;
-  EXPECT_NE(merge_.output.find("merge: 9 runs from 4 shards: 3 pass, 3 fail, 3 error; "),
+  EXPECT_NE(merge_.output.find("merge: 12 runs from 3 shards: 3 pass, 3 fail, 6 error; "),
             std::string::npos)
       << merge_.output;
   const json one = ReadJson(One() / "summary.json");
@@ -281,18 +287,18 @@ TEST_F(ShardMerge, MergedEqualsTheOneMachineRun) {
     EXPECT_EQ(a.at("trace_sha256"), b.at("trace_sha256")) << i;
     ++verdicts[b.at("verdict").get<std::string>()];
   }
-  EXPECT_EQ(verdicts, (std::map<std::string, int>{{"error", 3}, {"fail", 3}, {"pass", 3}}));
+  EXPECT_EQ(verdicts, (std::map<std::string, int>{{"error", 6}, {"fail", 3}, {"pass", 3}}));
   // Everything else equal, field by field (the JSON patch lists any difference).
   const json a = WithoutExpectedDifferences(one, One());
   const json b = WithoutExpectedDifferences(merged, Merged());
   EXPECT_EQ(json::diff(a, b), json::array()) << json::diff(a, b).dump(1);
   // The merge record: every shard, its folder, --jobs, runs; jobs the largest.
   const json& m = merged.at("merged");
-  EXPECT_EQ(m.at("count"), 4);
-  EXPECT_EQ(m.at("total_runs"), 9);
+  EXPECT_EQ(m.at("count"), 3);
+  EXPECT_EQ(m.at("total_runs"), 12);
   EXPECT_EQ(merged.at("jobs"), 2);
   double slowest = 0.0;
-  for (int i = 1; i <= 4; ++i) {
+  for (int i = 1; i <= 3; ++i) {
     const json s = ReadJson(Shard(i) / "summary.json");
     const json& e = m.at("shards")[i - 1];
     EXPECT_EQ(e.at("index"), i);
@@ -344,17 +350,17 @@ TEST_F(ShardMerge, MergedEqualsTheOneMachineRun) {
 
 TEST_F(ShardMerge, AnEmptyShardSaysSoAndListsNoRun) {
   const fs::path out = dir_ / "empty";
-  const Result r = Faultbench("run " + cases_ + " --out " + out.string() + " --shard 10/12",
+  const Result r = Faultbench("run " + cases_ + " --out " + out.string() + " --shard 13/13",
                               dir_ / "empty.log");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("shard 10/12 (--shard): none of the 9 runs is in this shard (more shards "
+  EXPECT_NE(r.output.find("shard 13/13 (--shard): none of the 12 runs is in this shard (more shards "
                           "than runs): its summary lists no run\n"),
             std::string::npos)
       << r.output;
   const json s = ReadJson(out / "summary.json");
   EXPECT_EQ(s.at("runs"), json::array());
   EXPECT_EQ(s.at("shard").at("positions"), json::array());
-  EXPECT_EQ(s.at("shard").at("total_runs"), 9);
+  EXPECT_EQ(s.at("shard").at("total_runs"), 12);
   EXPECT_NE(ReadAll(out / "junit.xml").find("tests=\"0\""), std::string::npos);
   const auto v = faultbench::testing::ValidateSummaryFolder(out);
   EXPECT_EQ(v.exit_code, 0) << v.output;
@@ -410,14 +416,14 @@ TEST_F(ShardMerge, BadShardOptionsAndVariablesAreRefused) {
   }
   // --shard wins over the variables (and says so).
   const fs::path over = dir_ / "override";
-  const Result r = Faultbench("run " + cases_ + " --out " + over.string() + " --shard 12/12",
+  const Result r = Faultbench("run " + cases_ + " --out " + over.string() + " --shard 13/13",
                               dir_ / "override.log", "GTEST_SHARD_INDEX=0 GTEST_TOTAL_SHARDS=2");
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("faultbench: note: --shard 12/12 given: GTEST_SHARD_INDEX and "
+  EXPECT_NE(r.output.find("faultbench: note: --shard 13/13 given: GTEST_SHARD_INDEX and "
                           "GTEST_TOTAL_SHARDS are ignored\n"),
             std::string::npos)
       << r.output;
-  EXPECT_EQ(ReadJson(over / "summary.json").at("shard").at("index"), 12);
+  EXPECT_EQ(ReadJson(over / "summary.json").at("shard").at("index"), 13);
 }
 
 // A copy of shard `i` at dir/name, with `edit` applied to its summary.json.
