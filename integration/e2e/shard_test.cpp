@@ -414,6 +414,16 @@ TEST_F(ShardMerge, BadShardOptionsAndVariablesAreRefused) {
   for (const auto& [env, message] : variables) {
     ExpectRefused(Faultbench(run, dir_ / "refused.log", env), message, out);
   }
+  // A status file that cannot be created is an I/O error (exit 3), before anything runs.
+  const Result status = Faultbench(run, dir_ / "refused.log",
+                                   "GTEST_SHARD_STATUS_FILE=" + (dir_ / "no/such/folder").string());
+  EXPECT_EQ(status.exit_code, 3) << status.output;
+  EXPECT_NE(status.output.find("faultbench: I/O error: GTEST_SHARD_STATUS_FILE=" +
+                               (dir_ / "no/such/folder").string() +
+                               ": cannot create: No such file or directory\n"),
+            std::string::npos)
+      << status.output;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
   // --shard wins over the variables (and says so).
   const fs::path over = dir_ / "override";
   const Result r = Faultbench("run " + cases_ + " --out " + over.string() + " --shard 13/13",
