@@ -1,5 +1,6 @@
 #include "faultbench/gate/run_result.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -433,19 +434,44 @@ json ShardSettingsToJson(const ShardSettings& s, json out) {
   return out;
 }
 
+bool IsHex(const std::string& text) {
+  return std::all_of(text.begin(), text.end(),
+                     [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
+}
+
 ShardSettings ShardSettingsFromJson(ObjectReader& r) {
   ShardSettings s;
   s.rule = r.String("rule");
+  if (s.rule.empty()) r.Fail(r.Pointer("rule"), json(s.rule), "must name the selection rule");
   s.total_runs = r.Integer("total_runs");
   if (s.total_runs < 0) r.Fail(r.Pointer("total_runs"), json(s.total_runs), "must be >= 0");
   s.run_list_sha256 = r.String("run_list_sha256");
+  if (s.run_list_sha256.size() != 64 || !IsHex(s.run_list_sha256)) {
+    r.Fail(r.Pointer("run_list_sha256"), json(s.run_list_sha256),
+           "must be a SHA-256 (64 lower-case hex digits)");
+  }
   s.trace_mode = r.String("trace_mode");
   if (!ParseTraceMode(s.trace_mode)) {
     r.Fail(r.Pointer("trace_mode"), json(s.trace_mode), "must be \"failed\", \"all\" or \"none\"");
   }
   s.run_timeout_s = r.Number("run_timeout_s");
+  if (!(s.run_timeout_s > 0.0)) {
+    r.Fail(r.Pointer("run_timeout_s"), r.At("run_timeout_s"), "must be > 0");
+  }
   s.build_id = r.String("build_id");
+  if (!IsHex(s.build_id)) {
+    r.Fail(r.Pointer("build_id"), json(s.build_id), "must be lower-case hex digits (or empty)");
+  }
   return s;
+}
+
+std::string ShardSource(ObjectReader& r) {
+  const std::string source = r.String("source");
+  if (source != "--shard" && source != "GTEST_SHARD_INDEX/GTEST_TOTAL_SHARDS") {
+    r.Fail(r.Pointer("source"), json(source),
+           "must be \"--shard\" or \"GTEST_SHARD_INDEX/GTEST_TOTAL_SHARDS\"");
+  }
+  return source;
 }
 
 json ShardToJson(const ShardRecord& s) {
@@ -469,7 +495,7 @@ ShardRecord ShardFromJson(const json& value, const std::string& source) {
   s.index = r.Integer("index");
   s.count = r.Integer("count");
   CheckIndexAndCount(r, s.index, s.count);
-  s.source = r.String("source");
+  s.source = ShardSource(r);
   s.settings = ShardSettingsFromJson(r);
   const json& positions = r.Array("positions");
   for (size_t i = 0; i < positions.size(); ++i) {
@@ -513,10 +539,13 @@ MergeRecord MergedFromJson(const json& value, const std::string& source) {
     out.index = s.Integer("index");
     CheckIndexAndCount(s, out.index, m.count);
     out.folder = s.String("folder");
-    out.source = s.String("source");
+    out.source = ShardSource(s);
     out.jobs = s.Integer("jobs");
+    if (out.jobs < 1) s.Fail(s.Pointer("jobs"), json(out.jobs), "must be >= 1");
     out.wall_s = s.Number("wall_s");
+    if (!(out.wall_s >= 0.0)) s.Fail(s.Pointer("wall_s"), s.At("wall_s"), "must be >= 0");
     out.runs = s.Integer("runs");
+    if (out.runs < 0) s.Fail(s.Pointer("runs"), json(out.runs), "must be >= 0");
     s.Finish();
     m.shards.push_back(out);
   }

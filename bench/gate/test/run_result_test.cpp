@@ -280,6 +280,31 @@ TEST(SuiteSummary, BadShardRecordsNameThePointerAndWhatIsAllowed) {
   j["shard"].erase("build_id");
   EXPECT_EQ(SuiteError(j), "out/summary.json: /shard/build_id: missing (required)");
   j = Sharded().ToJson();
+  j["shard"]["source"] = "env";
+  EXPECT_EQ(SuiteError(j),
+            "out/summary.json: /shard/source: must be \"--shard\" or "
+            "\"GTEST_SHARD_INDEX/GTEST_TOTAL_SHARDS\", got a string \"env\"");
+  j = Sharded().ToJson();
+  j["shard"]["run_list_sha256"] = "abc";
+  EXPECT_EQ(SuiteError(j),
+            "out/summary.json: /shard/run_list_sha256: must be a SHA-256 (64 lower-case hex "
+            "digits), got a string \"abc\"");
+  j = Sharded().ToJson();
+  j["shard"]["build_id"] = "XYZ";
+  EXPECT_EQ(SuiteError(j),
+            "out/summary.json: /shard/build_id: must be lower-case hex digits (or empty), got a "
+            "string \"XYZ\"");
+  j = Sharded().ToJson();
+  j["shard"]["run_timeout_s"] = 0;
+  EXPECT_EQ(SuiteError(j), "out/summary.json: /shard/run_timeout_s: must be > 0, got a number 0");
+  j = Sharded().ToJson();
+  j["shard"]["rule"] = "";
+  EXPECT_EQ(SuiteError(j),
+            "out/summary.json: /shard/rule: must name the selection rule, got a string \"\"");
+  j = Merged().ToJson();
+  j["merged"]["shards"][0]["jobs"] = 0;
+  EXPECT_EQ(SuiteError(j), "out/summary.json: /merged/shards/0/jobs: must be >= 1, got a number 0");
+  j = Sharded().ToJson();
   j["merged"] = Merged().ToJson().at("merged");
   EXPECT_EQ(SuiteError(j),
             "out/summary.json: /merged: a summary is either one shard (/shard) or merged, not both");
@@ -483,6 +508,24 @@ TEST(SummarySchema, RejectsMissingKeysWrongVerdictsAndStrayKeys) {
   j = Sharded().ToJson();
   j["shard"]["colour"] = "red";
   suites.push_back({"stray shard key", j, "/shard: Unevaluated properties are not allowed ('colour'"});
+  j = Sharded().ToJson();
+  j["shard"]["source"] = "env";
+  suites.push_back({"shard source", j, "/shard/source: 'env' is not one of"});
+  j = Sharded().ToJson();
+  j["shard"]["run_list_sha256"] = "abc";
+  suites.push_back({"shard run list hash", j, "/shard/run_list_sha256: 'abc' does not match"});
+  j = Sharded().ToJson();
+  j["shard"]["build_id"] = "XYZ";
+  suites.push_back({"shard build id", j, "/shard/build_id: 'XYZ' does not match"});
+  j = Sharded().ToJson();
+  j["shard"]["run_timeout_s"] = 0;
+  suites.push_back({"shard run timeout", j, "/shard/run_timeout_s: 0 is less than or equal to the minimum of 0"});
+  j = Sharded().ToJson();
+  j["shard"]["rule"] = "";
+  suites.push_back({"shard rule", j, "/shard/rule: '' should be non-empty"});
+  j = Merged().ToJson();
+  j["merged"]["shards"][0]["jobs"] = 0;
+  suites.push_back({"merged jobs", j, "/merged/shards/0/jobs: 0 is less than the minimum of 1"});
   j = Merged().ToJson();
   j["merged"]["shards"][0].erase("folder");
   suites.push_back({"merged shard without folder", j, "/merged/shards/0: 'folder' is a required property"});
