@@ -1,5 +1,6 @@
 #include "faultbench/gate/run_result.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -442,10 +443,143 @@ RunResult RunResult::FromJson(const json& value, const std::string& source) {
   }
 }
 
+namespace {
+
+json ShardSettingsToJson(const ShardSettings& s, json out) {
+  out["rule"] = s.rule;
+  out["total_runs"] = s.total_runs;
+  out["run_list_sha256"] = s.run_list_sha256;
+  out["trace_mode"] = s.trace_mode;
+  out["run_timeout_s"] = s.run_timeout_s;
+  out["build_id"] = s.build_id;
+  return out;
+}
+
+bool IsHex(const std::string& text) {
+  return std::all_of(text.begin(), text.end(),
+                     [](char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'); });
+}
+
+ShardSettings ShardSettingsFromJson(ObjectReader& r) {
+  ShardSettings s;
+  s.rule = r.String("rule");
+  if (s.rule.empty()) r.Fail(r.Pointer("rule"), json(s.rule), "must name the selection rule");
+  s.total_runs = r.Integer("total_runs");
+  if (s.total_runs < 0) r.Fail(r.Pointer("total_runs"), json(s.total_runs), "must be >= 0");
+  s.run_list_sha256 = r.String("run_list_sha256");
+  if (s.run_list_sha256.size() != 64 || !IsHex(s.run_list_sha256)) {
+    r.Fail(r.Pointer("run_list_sha256"), json(s.run_list_sha256),
+           "must be a SHA-256 (64 lower-case hex digits)");
+  }
+  s.trace_mode = r.String("trace_mode");
+  if (!ParseTraceMode(s.trace_mode)) {
+    r.Fail(r.Pointer("trace_mode"), json(s.trace_mode), "must be \"failed\", \"all\" or \"none\"");
+  }
+  s.run_timeout_s = r.Number("run_timeout_s");
+  if (!(s.run_timeout_s > 0.0)) {
+    r.Fail(r.Pointer("run_timeout_s"), r.At("run_timeout_s"), "must be > 0");
+  }
+  s.build_id = r.String("build_id");
+  if (!IsHex(s.build_id)) {
+    r.Fail(r.Pointer("build_id"), json(s.build_id), "must be lower-case hex digits (or empty)");
+  }
+  return s;
+}
+
+std::string ShardSource(ObjectReader& r) {
+  const std::string source = r.String("source");
+  if (source != "--shard" && source != "GTEST_SHARD_INDEX/GTEST_TOTAL_SHARDS") {
+    r.Fail(r.Pointer("source"), json(source),
+           "must be \"--shard\" or \"GTEST_SHARD_INDEX/GTEST_TOTAL_SHARDS\"");
+  }
+  return source;
+}
+
+json ShardToJson(const ShardRecord& s) {
+  return ShardSettingsToJson(s.settings, {{"index", s.index},
+                                          {"count", s.count},
+                                          {"source", s.source},
+                                          {"positions", s.positions}});
+}
+
+// index in 1..count, count >= 1.
+void CheckIndexAndCount(ObjectReader& r, int index, int count) {
+  if (count < 1) r.Fail(r.Pointer("count"), json(count), "must be >= 1");
+  if (index < 1 || index > count) {
+    r.Fail(r.Pointer("index"), json(index), "must be in 1.." + std::to_string(count) + " (1-based)");
+  }
+}
+
+ShardRecord ShardFromJson(const json& value, const std::string& source) {
+  ObjectReader r(value, source, "/shard");
+  ShardRecord s;
+  s.index = r.Integer("index");
+  s.count = r.Integer("count");
+  CheckIndexAndCount(r, s.index, s.count);
+  s.source = ShardSource(r);
+  s.settings = ShardSettingsFromJson(r);
+  const json& positions = r.Array("positions");
+  for (size_t i = 0; i < positions.size(); ++i) {
+    const json& p = positions[i];
+    const std::string pointer = r.Pointer("positions") + "/" + std::to_string(i);
+    if (!p.is_number_integer()) r.Fail(pointer, p, "must be an integer");
+    const int v = p.get<int>();
+    if (v < 0 || v >= s.settings.total_runs || (!s.positions.empty() && v <= s.positions.back())) {
+      r.Fail(pointer, p, "must be ascending and in 0.." + std::to_string(s.settings.total_runs - 1) +
+                             " (/shard/total_runs - 1)");
+    }
+    s.positions.push_back(v);
+  }
+  r.Finish();
+  return s;
+}
+
+json MergedToJson(const MergeRecord& m) {
+  json shards = json::array();
+  for (const MergedShard& s : m.shards) {
+    shards.push_back({{"index", s.index},
+                      {"folder", s.folder},
+                      {"source", s.source},
+                      {"jobs", s.jobs},
+                      {"wall_s", s.wall_s},
+                      {"runs", s.runs}});
+  }
+  return ShardSettingsToJson(m.settings, {{"count", m.count}, {"shards", shards}});
+}
+
+MergeRecord MergedFromJson(const json& value, const std::string& source) {
+  ObjectReader r(value, source, "/merged");
+  MergeRecord m;
+  m.count = r.Integer("count");
+  if (m.count < 1) r.Fail(r.Pointer("count"), json(m.count), "must be >= 1");
+  m.settings = ShardSettingsFromJson(r);
+  const json& shards = r.Array("shards");
+  for (size_t i = 0; i < shards.size(); ++i) {
+    ObjectReader s(shards[i], source, r.Pointer("shards") + "/" + std::to_string(i));
+    MergedShard out;
+    out.index = s.Integer("index");
+    CheckIndexAndCount(s, out.index, m.count);
+    out.folder = s.String("folder");
+    out.source = ShardSource(s);
+    out.jobs = s.Integer("jobs");
+    if (out.jobs < 1) s.Fail(s.Pointer("jobs"), json(out.jobs), "must be >= 1");
+    out.wall_s = s.Number("wall_s");
+    if (!(out.wall_s >= 0.0)) s.Fail(s.Pointer("wall_s"), s.At("wall_s"), "must be >= 0");
+    out.runs = s.Integer("runs");
+    if (out.runs < 0) s.Fail(s.Pointer("runs"), json(out.runs), "must be >= 0");
+    s.Finish();
+    m.shards.push_back(out);
+  }
+  r.Finish();
+  return m;
+}
+
+}  // namespace
+
 json SuiteSummary::ToJson() const {
   json list = json::array();
   for (const RunResult& r : runs) list.push_back(r.ToJson());
-  return {{"faultbench_version", faultbench_version},
+  json out = {{"faultbench_version", faultbench_version},
           {"git_commit", git_commit},
           {"bullet_version", bullet_version},
           {"compiler", compiler},
@@ -460,6 +594,9 @@ json SuiteSummary::ToJson() const {
           {"interrupted", interrupted},
           {"glibc_tunables", glibc_tunables},
           {"runs", list}};
+  if (shard) out["shard"] = ShardToJson(*shard);
+  if (merged) out["merged"] = MergedToJson(*merged);
+  return out;
 }
 
 SuiteSummary SuiteSummary::FromJson(const json& value, const std::string& source) {
@@ -479,10 +616,20 @@ SuiteSummary SuiteSummary::FromJson(const json& value, const std::string& source
   s.physics_substeps = r.Integer("physics_substeps");
   s.interrupted = r.Bool("interrupted");
   s.glibc_tunables = r.String("glibc_tunables");
+  if (r.Has("shard")) s.shard = ShardFromJson(r.At("shard"), source);
+  if (r.Has("merged")) s.merged = MergedFromJson(r.At("merged"), source);
   const json& runs = r.Array("runs");
   for (size_t i = 0; i < runs.size(); ++i) {
     // Each run's pointers are relative to the run; name the run in the source.
     s.runs.push_back(RunResult::FromJson(runs[i], source + ": /runs/" + std::to_string(i)));
+  }
+  if (s.shard && s.shard->positions.size() != s.runs.size()) {
+    throw InputError(source + ": /shard/positions: " + std::to_string(s.shard->positions.size()) +
+                     " positions for " + std::to_string(s.runs.size()) +
+                     " runs (one per entry of /runs)");
+  }
+  if (s.shard && s.merged) {
+    throw InputError(source + ": /merged: a summary is either one shard (/shard) or merged, not both");
   }
   r.Finish();
   return s;
