@@ -17,6 +17,7 @@ set_target_properties(faultbench_core PROPERTIES EXPORT_NAME core)
 target_link_libraries(faultbench_core INTERFACE faultbench::run)
 
 add_subdirectory(cli)
+add_subdirectory(testing)
 
 if(FAULTBENCH_BUILD_BENCHMARKS)
   add_executable(control_tick_benchmark benchmark/control_tick_benchmark.cpp)

@@ -14,7 +14,10 @@
 #   gate        -> common                   (checks, verdicts, goldens; no simulation)
 #   report      -> gate common              (compliance report of a finished output folder)
 #   run         -> task sim model common gate report
-#   controllers -> model common
+#   sdk                                     (plugin SDK: the C ABI and its C++ layer; nothing else)
+#   controllers -> sdk model common
+#   testing     -> gate common              (test-framework adapters: run the CLI, read results)
+#   examples    -> sdk testing              (controllers/examples: other repositories' view)
 #   faults      -> task sim model common
 # bench/cli and integration/ sit on top and may include everything.
 cmake_policy(VERSION 3.25)
@@ -29,9 +32,12 @@ set(allowed_task sim model common)
 set(allowed_gate common)
 set(allowed_report gate common)
 set(allowed_run task sim model common gate report)
-set(allowed_controllers model common)
+set(allowed_sdk "")
+set(allowed_controllers sdk model common)
+set(allowed_testing gate common)
+set(allowed_examples sdk testing)
 set(allowed_faults task sim model common)
-set(all_layers common model sim task gate report run controllers faults)
+set(all_layers common model sim task gate report run controllers faults sdk testing)
 
 set(folders
   common bench/common
@@ -41,7 +47,10 @@ set(folders
   gate bench/gate
   report bench/report
   run bench/run
+  sdk controllers/sdk
+  examples controllers/examples
   controllers controllers
+  testing bench/testing
   faults faults)
 
 set(problems "")
@@ -54,6 +63,11 @@ while(folders)
   foreach(file IN LISTS files)
     file(RELATIVE_PATH rel "${SOURCE_DIR}" "${file}")
     if(rel MATCHES "^build/" OR rel MATCHES "/build/")
+      continue()
+    endif()
+    # The SDK's and the examples' folders lie inside controllers/ but are
+    # layers of their own.
+    if(layer STREQUAL "controllers" AND rel MATCHES "^controllers/(sdk|examples)/")
       continue()
     endif()
     math(EXPR checked "${checked} + 1")

@@ -1,16 +1,29 @@
 # faultbench_add_gate_tests(CONTROLLER <plugin target or .so path> GOLDEN <dir>
 #                           [CASES <name or file>...] [PREFIX <test name prefix>]
-#                           [TIMEOUT <seconds>])
+#                           [TIMEOUT <seconds>] [LABELS <label>...])
 # Adds one CTest test per case that runs `faultbench run` for the controller
 # against the goldens in GOLDEN and fails on any verdict but pass. CASES
 # defaults to the shipped default suite (faults/cases/default_suite.txt, the
 # list faultbench's DefaultCaseFiles() reads). Bless the goldens once with
-# `faultbench bless --controller ... --golden <dir>` and commit them.
-# Each test has a CTest TIMEOUT (default 900 s; the bench's own per-run limit,
-# --run-timeout, is 300 s) and runs with GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA
-# (faultbench sets it itself too; see bench/README.md "Determinism").
+# `faultbench bless --case <case> --controller <plugin .so> --golden <dir>`
+# and commit them.
+# Each test:
+#   - has a CTest TIMEOUT (default 900 s; the bench's own per-run limit,
+#     --run-timeout, is 300 s);
+#   - carries the LABELS "faultbench" and "gate" plus those given (select
+#     them with `ctest -L gate`);
+#   - runs with GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA (faultbench sets it
+#     itself too; the same libm code path on every machine);
+#   - writes into its own folder <build>/faultbench/<PREFIX><case>/ (so
+#     `ctest -j` never shares one): summary.json, the run's folder, the
+#     report and the JUnit file junit.xml, whose path is also the test's
+#     FAULTBENCH_JUNIT property (e.g. for a CI's test-report upload).
 function(faultbench_add_gate_tests)
-  cmake_parse_arguments(ARG "" "CONTROLLER;GOLDEN;PREFIX;TIMEOUT" "CASES" ${ARGN})
+  cmake_parse_arguments(ARG "" "CONTROLLER;GOLDEN;PREFIX;TIMEOUT" "CASES;LABELS" ${ARGN})
+  if(ARG_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "faultbench_add_gate_tests: unknown arguments: ${ARG_UNPARSED_ARGUMENTS} "
+                        "(allowed: CONTROLLER, GOLDEN, CASES, PREFIX, TIMEOUT, LABELS)")
+  endif()
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 900)
   endif()
@@ -47,13 +60,17 @@ function(faultbench_add_gate_tests)
   else()
     set(controller "${ARG_CONTROLLER}")
   endif()
+  set(labels faultbench gate ${ARG_LABELS})
   foreach(case IN LISTS ARG_CASES)
     get_filename_component(name "${case}" NAME_WE)
+    set(out "${CMAKE_CURRENT_BINARY_DIR}/faultbench/${ARG_PREFIX}${name}")
     add_test(NAME ${ARG_PREFIX}${name}
              COMMAND faultbench::cli run --case ${case} --controller ${controller}
-                     --golden ${ARG_GOLDEN} --out ${CMAKE_CURRENT_BINARY_DIR}/faultbench/${name})
+                     --golden ${ARG_GOLDEN} --out ${out})
     set_tests_properties(${ARG_PREFIX}${name} PROPERTIES
       TIMEOUT ${ARG_TIMEOUT}
-      ENVIRONMENT "GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA")
+      LABELS "${labels}"
+      ENVIRONMENT "GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA"
+      FAULTBENCH_JUNIT "${out}/junit.xml")
   endforeach()
 endfunction()

@@ -5,7 +5,7 @@
 include(CMakePackageConfigHelpers)
 
 get_property(FB_LIBRARIES GLOBAL PROPERTY FAULTBENCH_LIBRARIES)
-install(TARGETS ${FB_LIBRARIES} faultbench_core faultbench_determinism faultbench
+install(TARGETS ${FB_LIBRARIES} faultbench_core faultbench_determinism faultbench_plugin_sdk faultbench
         EXPORT faultbenchTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
@@ -33,9 +33,19 @@ install(TARGETS ${FB_LIBRARIES} faultbench_core faultbench_determinism faultbenc
 # (faults/json_fields.h is gone: its reader is common/strict_json.h.)
 install(DIRECTORY bench/common/include/ bench/model/include/ bench/sim/include/
                   bench/task/include/ bench/gate/include/ bench/report/include/
-                  bench/run/include/
+                  bench/run/include/ bench/testing/include/
                   controllers/include/ faults/include/
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# The plugin SDK's headers under their own include root (faultbench::plugin_sdk).
+install(DIRECTORY controllers/sdk/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/faultbench-sdk)
+# pkg-config for plugins built without CMake; relative to its own folder, so
+# the installed prefix can move (ci/relocation-check).
+file(RELATIVE_PATH FB_PC_TO_PREFIX "/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/")
+string(REGEX REPLACE "/$" "" FB_PC_TO_PREFIX "${FB_PC_TO_PREFIX}")
+configure_file(cmake/faultbench-plugin-sdk.pc.in
+  ${CMAKE_CURRENT_BINARY_DIR}/faultbench-plugin-sdk.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/faultbench-plugin-sdk.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 set(FB_SHARE ${CMAKE_INSTALL_DATADIR}/faultbench)
 install(FILES urdf/panda_drill.urdf DESTINATION ${FB_SHARE}/urdf)
 install(DIRECTORY faults/cases/ DESTINATION ${FB_SHARE}/faults/cases)

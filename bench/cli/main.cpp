@@ -449,6 +449,7 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
   }
   fb::SuiteOptions options = Options(jobs, out, golden, bless, settings, run_timeout_s);
   options.trace = trace;
+  options.progress = stderr;  // each run as it finishes; the table on stdout at the end
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) throw fb::IoError(out.string() + ": cannot create output folder: " + ec.message());
@@ -551,7 +552,13 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
   return failed > 0 ? kExitFail : kExitPass;
 }
 
-int ListCommand() {
+int ListCommand(bool suite_only) {
+  if (suite_only) {
+    // The default suite's case names, one per line (for test adapters and
+    // scripts; faultbench::testing::DefaultSuite reads it).
+    for (const auto& f : fb::DefaultCaseFiles()) std::printf("%s\n", f.stem().c_str());
+    return kExitPass;
+  }
   std::printf("cases (%s):\n", fb::DefaultCasesDir().c_str());
   for (const auto& f : fb::DefaultCaseFiles()) {
     const fb::Scenario s = fb::LoadScenario(f, fb::BuiltinFaults(), fb::CellParams{}, fb::TaskParams{});
@@ -624,6 +631,9 @@ int main(int argc, char** argv) {
   check_cmd->add_option("file", check_file, "case file")->required();
 
   CLI::App* list_cmd = app.add_subcommand("list", "List shipped cases, controllers, fault types");
+  bool list_suite = false;
+  list_cmd->add_flag("--suite", list_suite,
+                     "Print only the default suite's case names, one per line");
 
   std::filesystem::path report_out, report_baseline;
   bool report_pdf = false;
@@ -656,7 +666,7 @@ int main(int argc, char** argv) {
       }
       return RunSuiteCommand(sel, run_out, jobs, golden_dir, static_cast<bool>(*bless_cmd), run_timeout_s, *trace);
     }
-    if (*list_cmd) return ListCommand();
+    if (*list_cmd) return ListCommand(list_suite);
     if (*report_cmd) return WriteReportCommand(report_out, report_baseline, report_pdf, true);
     if (*verify_cmd) return VerifyCommand(verify_out);
     if (*check_cmd) {

@@ -441,6 +441,7 @@ std::vector<RunResult> RunSuite(const std::vector<SuiteItem>& items, const Suite
   auto sim_time = [&](size_t i) {
     return FormatFixedSeconds(shared[i].simulated_s.load(std::memory_order_relaxed));
   };
+  size_t finished = 0;
   auto collect = [&](pid_t pid, int status) {
     Running r = running.at(pid);
     running.erase(pid);
@@ -479,6 +480,15 @@ std::vector<RunResult> RunSuite(const std::vector<SuiteItem>& items, const Suite
                                              " without a result" + at);
     }
     done[i] = true;
+    ++finished;
+    if (options.progress != nullptr) {
+      // One line per finished run, as it finishes (the table follows at the end).
+      std::fprintf(options.progress, "[%zu/%zu] %s: %s (%s s wall, simulated %s s)\n", finished,
+                   items.size(), RunFolder(items[i]).c_str(),
+                   VerdictName(records[i].verdict).c_str(),
+                   FormatFixedSeconds(records[i].wall_s).c_str(), sim_time(i).c_str());
+      std::fflush(options.progress);
+    }
   };
   try {
     while (next < items.size() || !running.empty()) {

@@ -1,5 +1,5 @@
 /* Deliberately broken controller plugins for the loader's error paths, in
- * plain C99 (which also proves controller_abi.h is C). One source, built
+ * plain C99 on the plugin SDK alone (which also proves controller_abi.h is C). One source, built
  * several times with FB_TEST_PLUGIN_MODE:
  *   1 missing_symbol  — no fb_controller_update
  *   2 wrong_abi       — reports ABI version 999
@@ -48,7 +48,7 @@
 #include <unistd.h>
 #endif
 
-#include "faultbench/controllers/controller_abi.h"
+#include "faultbench/sdk/controller_abi.h"
 
 #ifndef FB_TEST_PLUGIN_MODE
 #error "define FB_TEST_PLUGIN_MODE"

@@ -15,6 +15,13 @@
 #include "faultbench/common/controller_promises.h"
 #include "faultbench/controllers/controller_abi.h"
 #include "faultbench/model/reference.h"
+
+// The SDK's phase numbers are the bench's TaskPhase values.
+static_assert(FB_PHASE_HOLD == static_cast<int>(faultbench::TaskPhase::kHold));
+static_assert(FB_PHASE_ENGAGE == static_cast<int>(faultbench::TaskPhase::kEngage));
+static_assert(FB_PHASE_UNSCREW == static_cast<int>(faultbench::TaskPhase::kUnscrew));
+static_assert(FB_PHASE_RELEASE == static_cast<int>(faultbench::TaskPhase::kRelease));
+static_assert(FB_PHASE_INTERACTION == static_cast<int>(faultbench::TaskPhase::kInteraction));
 #include "faultbench/model/robot_model.h"
 #include "faultbench/model/robot_state.h"
 

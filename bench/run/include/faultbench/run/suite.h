@@ -4,6 +4,7 @@
 #pragma once
 
 #include <csignal>
+#include <cstdio>
 #include <cstddef>
 #include <filesystem>
 #include <functional>
@@ -68,6 +69,9 @@ struct SuiteOptions {
   /// comparison (and bless) and plot.csv are computed from the samples in
   /// memory whatever the mode; only the full-rate CSV depends on it.
   TraceMode trace = TraceMode::kFailed;
+  /// Where RunSuite prints one line per run as it finishes ("[k/N]
+  /// <case>/<controller>: <verdict> (...)"); nullptr: nowhere.
+  std::FILE* progress = nullptr;
 };
 
 /// Whether a run with `verdict` writes trace.csv under `mode`; empty when

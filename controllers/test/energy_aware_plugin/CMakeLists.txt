@@ -1,12 +1,12 @@
-# Example controller plugin: energy_aware_impedance exposed through the C ABI
-# (controllers/include/faultbench/controllers/controller_abi.h). It compiles the SAME
-# source files as the built-in controller, so with the same compiler and flags
-# its torques are bit-identical to the linked-in one (the plugin test checks
-# this with exact equality).
-#
-# In-tree it is added from controllers/CMakeLists.txt. In another repository
-# the same file works once faultbench is installed (find_package below);
-# keep -ffp-contract=off and no CPU-specific or fast-math flags there too.
+# Test plugin: energy_aware_impedance exposed through the C ABI
+# (controllers/sdk/include/faultbench/sdk/controller_abi.h). It compiles the
+# SAME source files as the built-in controller, so with the same compiler and
+# flags its torques are bit-identical to the linked-in one (the plugin test
+# checks this with exact equality); the mutation test builds its mutants
+# from the same sources. This is how a plugin is built from faultbench's
+# built-in controllers; it needs the source tree's controllers/ folder. The
+# examples for other repositories (controllers/examples/) need only the
+# installed package.
 cmake_minimum_required(VERSION 3.25)
 project(faultbench_energy_aware_plugin LANGUAGES CXX)
 
@@ -28,7 +28,8 @@ add_library(faultbench_energy_aware_plugin MODULE
 )
 target_compile_features(faultbench_energy_aware_plugin PRIVATE cxx_std_20)
 target_include_directories(faultbench_energy_aware_plugin PRIVATE ${FB_CONTROLLERS_DIR}/include)
-target_link_libraries(faultbench_energy_aware_plugin PRIVATE faultbench::model)
+target_link_libraries(faultbench_energy_aware_plugin PRIVATE faultbench::model
+                                                             faultbench::plugin_sdk)
 # Only the fb_controller_* functions are exported.
 set_target_properties(faultbench_energy_aware_plugin PROPERTIES
   PREFIX "lib"
