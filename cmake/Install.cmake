@@ -39,6 +39,7 @@ install(DIRECTORY bench/common/include/ bench/model/include/ bench/sim/include/
 set(FB_SHARE ${CMAKE_INSTALL_DATADIR}/faultbench)
 install(FILES urdf/panda_drill.urdf DESTINATION ${FB_SHARE}/urdf)
 install(DIRECTORY faults/cases/ DESTINATION ${FB_SHARE}/faults/cases)
+install(DIRECTORY faults/sweeps/ DESTINATION ${FB_SHARE}/faults/sweeps)
 install(FILES bench/data/iso_ts_15066.json DESTINATION ${FB_SHARE}/bench/data)
 install(DIRECTORY golden/ DESTINATION ${FB_SHARE}/golden
         FILES_MATCHING PATTERN "*.golden" PATTERN "*.unapproved.golden" EXCLUDE)

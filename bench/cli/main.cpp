@@ -33,6 +33,7 @@
 #include "faultbench/controllers/controller_registry.h"
 #include "faultbench/faults/builtin_faults.h"
 #include "faultbench/faults/case_file.h"
+#include "faultbench/faults/sweep.h"
 #include "faultbench/faults/timeline.h"
 #include "faultbench/gate/junit.h"
 #include "faultbench/report/manifest.h"
@@ -281,11 +282,60 @@ fb::RunResult InputErrorRecord(const std::string& case_name, const std::string& 
   return fb::RunResult::Error(case_name, controller, message, "bad input: ", true);
 }
 
+// The summary's record of a sweep (its envelope tables are filled from the
+// runs once they are done).
+fb::SweepSummary SweepSummaryOf(const fb::SweepExpansion& sweep, const std::filesystem::path& file) {
+  fb::SweepSummary out;
+  out.name = sweep.base_name;
+  out.file = file.string();
+  for (const fb::SweepParameter& p : sweep.parameters) {
+    fb::SweepParameterSummary& ps = out.parameters.emplace_back();
+    ps.pointer = p.pointer;
+    ps.values = p.values;
+  }
+  for (const fb::SweepVariant& v : sweep.variants) out.variants.push_back(v.name);
+  return out;
+}
+
+// A metric of an envelope row: its largest value over the row's runs.
+std::string EnvelopeMetric(const std::optional<double>& v) { return FormatMetric(v); }
+
+// After the run table: per sweep, swept parameter and controller, the key
+// metrics per value (largest over the variants with that value) and the
+// safe operating envelope (the values at which every run's checks pass).
+void PrintSweepTables(const std::vector<fb::SweepSummary>& sweeps) {
+  for (const fb::SweepSummary& sweep : sweeps) {
+    std::printf("\nsweep %s (%s): %zu variants; a value is safe when every check of every run "
+                "at it passes\n",
+                sweep.name.c_str(), sweep.file.c_str(), sweep.variants.size());
+    for (const fb::SweepParameterSummary& p : sweep.parameters) {
+      for (const fb::SweepEnvelope& e : p.envelopes) {
+        std::printf("  %s, %s:\n", p.pointer.c_str(), e.controller.c_str());
+        std::printf("    %-12s %5s %5s %10s %9s %9s %9s  %s\n", "value", "runs", "safe",
+                    "F_human", "F_loss", "F_push", "E_total", "envelope");
+        std::string envelope;
+        for (const fb::SweepEnvelopeRow& row : e.rows) {
+          const std::string value = fb::JsonValueText(row.value);
+          std::printf("    %-12s %5d %5d %10s %9s %9s %9s  %s\n", value.c_str(), row.runs,
+                      row.safe_runs, EnvelopeMetric(row.peak_human_force_n).c_str(),
+                      EnvelopeMetric(row.impact_force_contact_loss_n).c_str(),
+                      EnvelopeMetric(row.impact_force_after_push_n).c_str(),
+                      EnvelopeMetric(row.max_e_total_j).c_str(), row.safe() ? "safe" : "-");
+          if (row.safe()) envelope += (envelope.empty() ? "" : ", ") + value;
+        }
+        std::printf("    safe operating envelope: %s\n",
+                    envelope.empty() ? "none" : envelope.c_str());
+      }
+    }
+  }
+}
+
 // Builds every run of a selection, validating everything (cases, controller
 // names and parameters) before anything runs. Bad cases or controllers
 // become error records in `input_errors` instead of runs.
 std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSettings& settings,
-                                      std::vector<fb::RunResult>* input_errors) {
+                                      std::vector<fb::RunResult>* input_errors,
+                                      std::vector<fb::SweepSummary>* sweeps) {
   std::vector<std::filesystem::path> files;
   if (sel.cases.empty()) {
     files = fb::DefaultCaseFiles();
@@ -336,42 +386,59 @@ std::vector<fb::SuiteItem> BuildItems(const Selection& sel, const fb::RunSetting
   std::vector<fb::SuiteItem> items;
   std::map<std::string, std::filesystem::path> case_files;  // case name -> its file
   for (const auto& f : files) {
-    fb::Scenario s;
+    fb::LoadedCaseFile loaded;
     try {
-      s = fb::LoadScenario(f, fb::BuiltinFaults(), settings.cell, settings.task);
-      fb::ValidateToleranceOverrides(s.golden_tolerances, known_signals, f.string() + ": ");
+      loaded = fb::LoadCaseFile(f, fb::BuiltinFaults(), settings.cell, settings.task);
+      for (const fb::LoadedCase& c : loaded.cases) {
+        fb::ValidateToleranceOverrides(c.scenario.golden_tolerances, known_signals,
+                                       f.string() + ": ");
+      }
     } catch (const fb::InputError& e) {
       for (const ControllerArg& c : controllers) {
         input_errors->push_back(InputErrorRecord(f.stem().string(), c.label, e.what()));
       }
       continue;
     }
-    if (const auto [it, added] = case_files.emplace(s.name, f); !added) {
-      throw fb::InputError(f.string() + ": /name: \"" + s.name + "\" is also the name of " +
-                           it->second.string() +
-                           "; two cases with one name would share one output folder and one "
-                           "golden (each case needs its own name)");
-    }
+    if (loaded.sweep && sweeps != nullptr) sweeps->push_back(SweepSummaryOf(*loaded.sweep, f));
     const std::string case_sha = FileSha256(f);
-    for (const ControllerArg& arg : controllers) try {
-      const std::string& c = arg.name;
-      fb::SuiteItem item;
-      item.scenario = s;
-      item.controller = MakeEntry(c);
-      item.controller_label = arg.label;
-      if (extra.contains(c)) item.controller.params = extra[c];
-      nlohmann::json params = item.controller.params;
-      const std::string source = s.source.string() + ": /controller_overrides/" + c;
-      if (auto it = s.controller_overrides.find(c); it != s.controller_overrides.end()) {
-        params.merge_patch(it->second);
+    for (const fb::LoadedCase& loaded_case : loaded.cases) {
+      const fb::Scenario& s = loaded_case.scenario;
+      if (const auto [it, added] = case_files.emplace(s.name, f); !added) {
+        throw fb::InputError(f.string() + ": /name: \"" + s.name + "\" is also the name of " +
+                             it->second.string() +
+                             "; two cases with one name would share one output folder and one "
+                             "golden (each case needs its own name)");
       }
-      fb::MakeController(c, params, source);  // validates name and parameters
-      item.promises = fb::PromisesOf(c, params, source);
-      item.case_sha256 = case_sha;
-      item.params_sha256 = fb::Sha256Hex(params.dump());
-      items.push_back(std::move(item));
-    } catch (const fb::InputError& e) {
-      input_errors->push_back(InputErrorRecord(s.name, arg.label, e.what()));
+      std::optional<fb::RunSweepValues> sweep_values;
+      if (loaded_case.origin) {
+        fb::RunSweepValues& v = sweep_values.emplace();
+        v.sweep = loaded_case.origin->sweep_name;
+        v.file = f.string();
+        for (size_t k = 0; k < loaded_case.origin->pointers.size(); ++k) {
+          v.values.emplace_back(loaded_case.origin->pointers[k], loaded_case.origin->values[k]);
+        }
+      }
+      for (const ControllerArg& arg : controllers) try {
+        const std::string& c = arg.name;
+        fb::SuiteItem item;
+        item.scenario = s;
+        item.controller = MakeEntry(c);
+        item.controller_label = arg.label;
+        if (extra.contains(c)) item.controller.params = extra[c];
+        nlohmann::json params = item.controller.params;
+        const std::string source = s.source.string() + ": /controller_overrides/" + c;
+        if (auto it = s.controller_overrides.find(c); it != s.controller_overrides.end()) {
+          params.merge_patch(it->second);
+        }
+        fb::MakeController(c, params, source);  // validates name and parameters
+        item.promises = fb::PromisesOf(c, params, source);
+        item.case_sha256 = case_sha;
+        item.params_sha256 = fb::Sha256Hex(params.dump());
+        item.sweep = sweep_values;
+        items.push_back(std::move(item));
+      } catch (const fb::InputError& e) {
+        input_errors->push_back(InputErrorRecord(s.name, arg.label, e.what()));
+      }
     }
   }
   return items;
@@ -443,7 +510,8 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
   InstallStopHandlers();
   const fb::RunSettings settings;
   std::vector<fb::RunResult> input_errors;
-  const std::vector<fb::SuiteItem> items = BuildItems(sel, settings, &input_errors);
+  std::vector<fb::SweepSummary> sweeps;
+  const std::vector<fb::SuiteItem> items = BuildItems(sel, settings, &input_errors, &sweeps);
   for (const fb::RunResult& e : input_errors) {
     std::cerr << "faultbench: error: " << e.message << "\n";
   }
@@ -480,6 +548,8 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
   const int stop_signal = g_stop_signal;  // one value for the summary and the exit code
   summary.interrupted = stop_signal != 0;
   summary.glibc_tunables = GlibcTunables();
+  for (fb::SweepSummary& sweep : sweeps) fb::ComputeSweepEnvelopes(sweep, summary.runs);
+  summary.sweeps = sweeps;
   fb::WriteSuiteSummary(out, summary);
   const std::vector<fb::RunResult>& records = summary.runs;
   fb::WriteFileAtomically(out / "junit.xml", fb::JunitXml(records, wall_s));
@@ -546,6 +616,7 @@ int RunSuiteCommand(const Selection& sel, const std::filesystem::path& out, int 
               "--jobs %d); %s, %s\n",
               records.size(), failed, errors, simulated, wall_s, simulated / wall_s, jobs,
               (out / "summary.json").c_str(), (out / "junit.xml").c_str());
+  PrintSweepTables(summary.sweeps);
   if (!input_errors.empty()) return kExitBadInput;
   if (errors > 0 || stop_signal != 0) return kExitInternal;
   return failed > 0 ? kExitFail : kExitPass;
@@ -660,9 +731,37 @@ int main(int argc, char** argv) {
     if (*report_cmd) return WriteReportCommand(report_out, report_baseline, report_pdf, true);
     if (*verify_cmd) return VerifyCommand(verify_out);
     if (*check_cmd) {
-      const fb::Scenario s =
-          fb::LoadScenario(check_file, fb::BuiltinFaults(), fb::CellParams{}, fb::TaskParams{});
-      std::printf("%s", fb::DescribeTimeline(s, fb::CellParams{}, fb::TaskParams{}).c_str());
+      const fb::LoadedCaseFile loaded =
+          fb::LoadCaseFile(check_file, fb::BuiltinFaults(), fb::CellParams{}, fb::TaskParams{});
+      if (!loaded.sweep) {
+        std::printf("%s", fb::DescribeTimeline(loaded.cases.front().scenario, fb::CellParams{},
+                                               fb::TaskParams{}).c_str());
+        return kExitPass;
+      }
+      // A sweep: its parameters, the variant count and names (every variant
+      // was validated as a case), then the first variant's timeline.
+      const fb::SweepExpansion& sweep = *loaded.sweep;
+      std::printf("sweep %s: %zu variants (", sweep.base_name.c_str(), sweep.variants.size());
+      for (size_t k = 0; k < sweep.parameters.size(); ++k) {
+        std::printf("%s%zu", k ? " x " : "", sweep.parameters[k].values.size());
+      }
+      std::printf("), each run once per controller\n");
+      for (const fb::SweepParameter& p : sweep.parameters) {
+        std::string values;
+        for (const nlohmann::json& v : p.values) values += (values.empty() ? "" : ", ") + v.dump();
+        std::printf("  %s (label %s): %s\n", p.pointer.c_str(), p.label.c_str(), values.c_str());
+      }
+      std::printf("variants:\n");
+      for (const fb::SweepVariant& v : sweep.variants) {
+        std::string values;
+        for (size_t k = 0; k < v.values.size(); ++k) {
+          values += (k ? ", " : "") + sweep.parameters[k].pointer + " = " + v.values[k].dump();
+        }
+        std::printf("  %s  (%s)\n", v.name.c_str(), values.c_str());
+      }
+      std::printf("timeline of the first variant:\n%s",
+                  fb::DescribeTimeline(loaded.cases.front().scenario, fb::CellParams{},
+                                       fb::TaskParams{}).c_str());
       return kExitPass;
     }
   } catch (const fb::InputError& e) {

@@ -268,8 +268,14 @@ Scenario ScenarioFromJson(const json& doc, const std::filesystem::path& file,
   const JsonObjectReader root(doc, f + ": ",
                               {"name", "description", "duration_s", "controller_overrides",
                                "faults", "body_regions", "expected_failures",
-                               "golden_tolerances", "task_expectations"},
+                               "golden_tolerances", "task_expectations", "sweep"},
                               "a fault case");
+  if (root.Has("sweep")) {
+    ThrowBadValue(root.Location("sweep"), root.Get("sweep"),
+                  "a sweep is expanded into its variants before a case is loaded "
+                  "(LoadCaseFile, faults/include/faultbench/faults/sweep.h); this reader loads "
+                  "one case");
+  }
   // JsonObjectReader::Location joins with '/': root pointers read "<file>: /key".
   Scenario s;
   s.source = file;
@@ -358,6 +364,12 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
                        const TaskParams& task) {
   return ScenarioFromJson(ParseJsonText(text, ValidUtf8(file.string())), file, registry, cell,
                           task);
+}
+
+Scenario ScenarioFromDocument(const nlohmann::json& doc, const std::filesystem::path& file,
+                              const FaultRegistry& registry, const CellParams& cell,
+                              const TaskParams& task) {
+  return ScenarioFromJson(doc, file, registry, cell, task);
 }
 
 Scenario LoadScenario(const std::filesystem::path& file, const FaultRegistry& registry,

@@ -7,3 +7,4 @@ faultbench_add_test(registry_test TIER unit SOURCES registry_test.cpp LIBS fault
 faultbench_add_test(timeline_test TIER unit SOURCES timeline_test.cpp LIBS faultbench::faults)
 faultbench_add_test(human_region_test TIER unit SOURCES human_region_test.cpp LIBS faultbench::faults)
 faultbench_add_test(hand_plate_region_test TIER unit SOURCES hand_plate_region_test.cpp LIBS faultbench::faults)
+faultbench_add_test(sweep_test TIER unit SOURCES sweep_test.cpp LIBS faultbench::faults)

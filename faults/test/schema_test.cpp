@@ -99,7 +99,13 @@ TEST(Schema, TopLevelPropertiesAreExactlyTheLoaders) {
   doc["expected_failures"] = {{"cartesian_impedance", {"energy_total"}}};
   doc["golden_tolerances"] = {{"f_ext_z", {{"abs", 1}}}};
   doc["task_expectations"] = {{"ends_at_rest", "required"}};
-  for (const std::string& key : Keys(schema["properties"])) EXPECT_TRUE(doc.contains(key)) << key;
+  // "sweep" makes a file a sweep, expanded before a case is loaded
+  // (sweep_test.cpp checks it against the schema); every other key is a case's.
+  for (const std::string& key : Keys(schema["properties"])) {
+    if (key != "sweep") {
+      EXPECT_TRUE(doc.contains(key)) << key;
+    }
+  }
   EXPECT_NO_THROW(Parse(doc.dump()));
   doc["not_in_schema"] = 1;
   EXPECT_EQ(AllowedFromError(LoadError(doc)), Keys(schema["properties"]));

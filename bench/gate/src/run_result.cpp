@@ -1,5 +1,6 @@
 #include "faultbench/gate/run_result.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -217,6 +218,115 @@ RunStatus ParseStatus(ObjectReader& r) {
   r.Fail(r.Pointer("status"), json(name), "must be \"completed\", \"reflex_stop\" or \"error\"");
 }
 
+json SweepValuesToJson(const RunSweepValues& s) {
+  json values = json::array();
+  for (const auto& [pointer, value] : s.values) {
+    values.push_back({{"pointer", pointer}, {"value", value}});
+  }
+  return {{"name", s.sweep}, {"file", s.file}, {"values", values}};
+}
+
+RunSweepValues SweepValuesFromJson(const json& value, const std::string& source,
+                                   const std::string& pointer) {
+  ObjectReader r(value, source, pointer);
+  RunSweepValues s;
+  s.sweep = r.String("name");
+  s.file = r.String("file");
+  const json& values = r.Array("values");
+  for (size_t i = 0; i < values.size(); ++i) {
+    ObjectReader v(values[i], source, r.Pointer("values") + "/" + std::to_string(i));
+    const std::string p = v.String("pointer");
+    s.values.emplace_back(p, v.At("value"));
+    v.Finish();
+  }
+  r.Finish();
+  return s;
+}
+
+json EnvelopeRowToJson(const SweepEnvelopeRow& row) {
+  return {{"value", row.value},
+          {"runs", row.runs},
+          {"safe_runs", row.safe_runs},
+          {"safe", row.safe()},
+          {"peak_human_force_n", Optional(row.peak_human_force_n)},
+          {"impact_force_contact_loss_n", Optional(row.impact_force_contact_loss_n)},
+          {"impact_force_after_push_n", Optional(row.impact_force_after_push_n)},
+          {"max_e_total_j", Optional(row.max_e_total_j)}};
+}
+
+SweepEnvelopeRow EnvelopeRowFromJson(const json& value, const std::string& source,
+                                     const std::string& pointer) {
+  ObjectReader r(value, source, pointer);
+  SweepEnvelopeRow row;
+  row.value = r.At("value");
+  row.runs = r.Integer("runs");
+  row.safe_runs = r.Integer("safe_runs");
+  if (row.runs < 0 || row.safe_runs < 0 || row.safe_runs > row.runs) {
+    r.Fail(r.Pointer("safe_runs"), json(row.safe_runs), "must be in [0, runs]");
+  }
+  if (r.Bool("safe") != row.safe()) {
+    r.Fail(r.Pointer("safe"), value.at("safe"), "must be true exactly when safe_runs = runs > 0");
+  }
+  row.peak_human_force_n = r.NumberOrNull("peak_human_force_n");
+  row.impact_force_contact_loss_n = r.NumberOrNull("impact_force_contact_loss_n");
+  row.impact_force_after_push_n = r.NumberOrNull("impact_force_after_push_n");
+  row.max_e_total_j = r.NumberOrNull("max_e_total_j");
+  r.Finish();
+  return row;
+}
+
+json SweepSummaryToJson(const SweepSummary& s) {
+  json parameters = json::array();
+  for (const SweepParameterSummary& p : s.parameters) {
+    json envelopes = json::array();
+    for (const SweepEnvelope& e : p.envelopes) {
+      json rows = json::array();
+      for (const SweepEnvelopeRow& row : e.rows) rows.push_back(EnvelopeRowToJson(row));
+      envelopes.push_back({{"controller", e.controller}, {"rows", rows}});
+    }
+    parameters.push_back({{"pointer", p.pointer}, {"values", p.values}, {"envelopes", envelopes}});
+  }
+  return {{"name", s.name}, {"file", s.file}, {"parameters", parameters}, {"variants", s.variants}};
+}
+
+SweepSummary SweepSummaryFromJson(const json& value, const std::string& source,
+                                  const std::string& pointer) {
+  ObjectReader r(value, source, pointer);
+  SweepSummary s;
+  s.name = r.String("name");
+  s.file = r.String("file");
+  s.variants = r.Strings("variants");
+  const json& parameters = r.Array("parameters");
+  for (size_t i = 0; i < parameters.size(); ++i) {
+    ObjectReader pr(parameters[i], source, r.Pointer("parameters") + "/" + std::to_string(i));
+    SweepParameterSummary p;
+    p.pointer = pr.String("pointer");
+    const json& values = pr.Array("values");
+    p.values.assign(values.begin(), values.end());
+    const json& envelopes = pr.Array("envelopes");
+    for (size_t k = 0; k < envelopes.size(); ++k) {
+      ObjectReader er(envelopes[k], source, pr.Pointer("envelopes") + "/" + std::to_string(k));
+      SweepEnvelope e;
+      e.controller = er.String("controller");
+      const json& rows = er.Array("rows");
+      for (size_t j = 0; j < rows.size(); ++j) {
+        e.rows.push_back(
+            EnvelopeRowFromJson(rows[j], source, er.Pointer("rows") + "/" + std::to_string(j)));
+      }
+      er.Finish();
+      p.envelopes.push_back(std::move(e));
+    }
+    pr.Finish();
+    s.parameters.push_back(std::move(p));
+  }
+  r.Finish();
+  return s;
+}
+
+void TakeMax(std::optional<double>& into, const std::optional<double>& v) {
+  if (v && (!into || *v > *into)) into = v;
+}
+
 }  // namespace
 
 std::string TraceModeName(TraceMode mode) {
@@ -310,6 +420,52 @@ RunResult RunResult::Error(const std::string& case_name, const std::string& cont
   return r;
 }
 
+bool SweepRunSafe(const RunResult& run) {
+  if (run.verdict == Verdict::kError || !run.details || run.details->checks.empty()) return false;
+  return std::all_of(run.details->checks.begin(), run.details->checks.end(),
+                     [](const CheckResult& c) { return c.passed; });
+}
+
+void ComputeSweepEnvelopes(SweepSummary& sweep, const std::vector<RunResult>& runs) {
+  std::vector<std::string> controllers;
+  for (const RunResult& run : runs) {
+    if (!run.sweep || run.sweep->sweep != sweep.name || run.sweep->file != sweep.file) continue;
+    if (std::find(controllers.begin(), controllers.end(), run.controller) == controllers.end()) {
+      controllers.push_back(run.controller);
+    }
+  }
+  for (SweepParameterSummary& p : sweep.parameters) {
+    p.envelopes.clear();
+    for (const std::string& controller : controllers) {
+      SweepEnvelope e;
+      e.controller = controller;
+      for (const json& value : p.values) {
+        SweepEnvelopeRow row;
+        row.value = value;
+        for (const RunResult& run : runs) {
+          if (!run.sweep || run.sweep->sweep != sweep.name || run.sweep->file != sweep.file ||
+              run.controller != controller) {
+            continue;
+          }
+          const auto it = std::find_if(run.sweep->values.begin(), run.sweep->values.end(),
+                                       [&](const auto& pv) { return pv.first == p.pointer; });
+          if (it == run.sweep->values.end() || it->second != value) continue;
+          ++row.runs;
+          row.safe_runs += SweepRunSafe(run);
+          if (run.metrics) {
+            TakeMax(row.peak_human_force_n, run.metrics->peak_human_force_n);
+            TakeMax(row.impact_force_contact_loss_n, run.metrics->impact_force_contact_loss_n);
+            TakeMax(row.impact_force_after_push_n, run.metrics->impact_force_after_push_n);
+            TakeMax(row.max_e_total_j, run.metrics->max_e_total_j);
+          }
+        }
+        e.rows.push_back(std::move(row));
+      }
+      p.envelopes.push_back(std::move(e));
+    }
+  }
+}
+
 json RunResult::ToJson() const {
   json out = {{"case", case_name},
               {"controller", controller},
@@ -321,6 +477,7 @@ json RunResult::ToJson() const {
               {"trace_sha256", trace_sha256 ? json(*trace_sha256) : json(nullptr)},
               {"metrics", metrics ? MetricsToJson(*metrics) : json(nullptr)}};
   if (input_error) out["input_error"] = true;
+  if (sweep) out["sweep"] = SweepValuesToJson(*sweep);
   if (details) {
     const RunDetails& d = *details;
     json faults = json::array();
@@ -370,6 +527,7 @@ RunResult RunResult::FromJson(const json& value, const std::string& source) {
         r.Fail(r.Pointer("input_error"), json(false), "must be true when present");
       }
     }
+    if (r.Has("sweep")) out.sweep = SweepValuesFromJson(r.At("sweep"), source, r.Pointer("sweep"));
     // A judged run has all of its details; a record made by the parent none.
     if (r.Has("trace")) {
       RunDetails d;
@@ -424,7 +582,7 @@ RunResult RunResult::FromJson(const json& value, const std::string& source) {
 json SuiteSummary::ToJson() const {
   json list = json::array();
   for (const RunResult& r : runs) list.push_back(r.ToJson());
-  return {{"faultbench_version", faultbench_version},
+  json out = {{"faultbench_version", faultbench_version},
           {"git_commit", git_commit},
           {"bullet_version", bullet_version},
           {"compiler", compiler},
@@ -439,6 +597,12 @@ json SuiteSummary::ToJson() const {
           {"interrupted", interrupted},
           {"glibc_tunables", glibc_tunables},
           {"runs", list}};
+  if (!sweeps.empty()) {
+    json list_of_sweeps = json::array();
+    for (const SweepSummary& sweep : sweeps) list_of_sweeps.push_back(SweepSummaryToJson(sweep));
+    out["sweeps"] = list_of_sweeps;
+  }
+  return out;
 }
 
 SuiteSummary SuiteSummary::FromJson(const json& value, const std::string& source) {
@@ -458,6 +622,13 @@ SuiteSummary SuiteSummary::FromJson(const json& value, const std::string& source
   s.physics_substeps = r.Integer("physics_substeps");
   s.interrupted = r.Bool("interrupted");
   s.glibc_tunables = r.String("glibc_tunables");
+  if (r.Has("sweeps")) {
+    const json& sweeps = r.Array("sweeps");
+    if (sweeps.empty()) r.Fail(r.Pointer("sweeps"), sweeps, "must be absent when there is no sweep");
+    for (size_t i = 0; i < sweeps.size(); ++i) {
+      s.sweeps.push_back(SweepSummaryFromJson(sweeps[i], source, "/sweeps/" + std::to_string(i)));
+    }
+  }
   const json& runs = r.Array("runs");
   for (size_t i = 0; i < runs.size(); ++i) {
     // Each run's pointers are relative to the run; name the run in the source.

@@ -52,8 +52,10 @@ std::string FormatFixedSeconds(double s) {
 }
 
 RunResult ErrorResult(const SuiteItem& item, const std::string& message) {
-  return RunResult::Error(item.scenario.name, item.controller_label, message, "run error: ",
-                          false);
+  RunResult r = RunResult::Error(item.scenario.name, item.controller_label, message, "run error: ",
+                                 false);
+  r.sweep = item.sweep;
+  return r;
 }
 
 // Re-runs the first kDeterminismPrefix_s of the run (a fresh world and
@@ -225,6 +227,7 @@ RunResult EvaluateRun(const SuiteItem& item, const RunRecord& record,
                       const RunSettings& settings,
                       const std::optional<std::string>& nondeterminism) {
   RunResult result = ResultOfRun(record, trace_sha256, "trace.csv", settings.control_dt_s);
+  result.sweep = item.sweep;
   RunDetails& details = *result.details;
   const bool errored = record.outcome.status == RunOutcome::Status::kError;
   const Trace& trace = record.outcome.trace;
@@ -286,6 +289,11 @@ RunResult EvaluateRun(const SuiteItem& item, const RunRecord& record,
                     "; fix the controller or declare the failing checks in the case's "
                     "expected_failures";
     bless_refused = true;
+  } else if (!options.bless && item.sweep && !std::filesystem::exists(golden_file)) {
+    // Sweep variants are judged by their checks; a golden is optional.
+    details.golden.reset();
+    details.notes.push_back("no golden: sweep variant (" + golden_file.string() +
+                            " does not exist; the run is judged by its checks only)");
   } else if (options.bless) {
     std::string ignored;
     const std::optional<Golden> before = ReadGolden(golden_file, &ignored);

@@ -42,6 +42,13 @@ Scenario ParseScenario(const std::string& text, const std::filesystem::path& fil
                        const FaultRegistry& registry, const CellParams& cell,
                        const TaskParams& task);
 
+/// As ParseScenario, from the parsed document (the sweep expander,
+/// sweep.h, loads each variant's document through it). A document with a
+/// "sweep" key is bad input here: expand it with LoadCaseFile.
+Scenario ScenarioFromDocument(const nlohmann::json& doc, const std::filesystem::path& file,
+                              const FaultRegistry& registry, const CellParams& cell,
+                              const TaskParams& task);
+
 /// Directory of the shipped cases: DataFile("faults/cases").
 std::filesystem::path DefaultCasesDir();
 

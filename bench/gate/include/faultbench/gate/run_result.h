@@ -8,6 +8,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -86,6 +87,16 @@ struct RunDetails {
   std::string glibc_tunables;
 };
 
+/// The sweep variant a run is of (faults/README.md, "Sweeps"): the sweep's
+/// name and file and, per swept JSON pointer, this variant's value exactly
+/// as the file gives it.
+struct RunSweepValues {
+  std::string sweep;
+  std::string file;
+  /// (pointer, value) in the sweep's parameter order.
+  std::vector<std::pair<std::string, nlohmann::json>> values;
+};
+
 /// One run of a suite (a run folder's summary.json; an entry of "runs").
 struct RunResult {
   std::string case_name;
@@ -107,6 +118,8 @@ struct RunResult {
   std::optional<RunMetrics> metrics;
   /// The run could not start because its case or controller is bad.
   bool input_error = false;
+  /// Set for a run of a sweep variant (JSON key "sweep", only then).
+  std::optional<RunSweepValues> sweep;
   std::optional<RunDetails> details;
 
   /// A run that did not produce a judged record: status and verdict
@@ -129,6 +142,51 @@ struct RunResult {
   static RunResult FromJson(const nlohmann::json& json, const std::string& source);
 };
 
+/// One row of a sweep's envelope table: one value of one swept parameter
+/// for one controller, over every variant with that value (the other
+/// parameters at all their values).
+struct SweepEnvelopeRow {
+  nlohmann::json value;
+  /// Runs of the controller with this value, and how many of them are safe:
+  /// the run has checks, every one passed (an expected failure that fails
+  /// is not safe) and it did not error.
+  int runs = 0;
+  int safe_runs = 0;
+  /// The largest of each metric over those runs (null when no run has it).
+  std::optional<double> peak_human_force_n, impact_force_contact_loss_n,
+      impact_force_after_push_n, max_e_total_j;
+  /// Every run is safe: the value is inside the safe operating envelope.
+  bool safe() const { return runs > 0 && safe_runs == runs; }
+};
+
+/// A swept parameter's envelope table per controller.
+struct SweepEnvelope {
+  std::string controller;
+  std::vector<SweepEnvelopeRow> rows;  // in the parameter's value order
+};
+
+struct SweepParameterSummary {
+  std::string pointer;
+  std::vector<nlohmann::json> values;
+  std::vector<SweepEnvelope> envelopes;  // in controller order of the runs
+};
+
+/// A sweep of the suite: source file, parameters with their values, its
+/// variants, and (ComputeSweepEnvelopes) the envelope tables.
+struct SweepSummary {
+  std::string name;
+  std::string file;
+  std::vector<SweepParameterSummary> parameters;
+  std::vector<std::string> variants;
+};
+
+/// Whether a run counts as safe in an envelope table (SweepEnvelopeRow).
+bool SweepRunSafe(const RunResult& run);
+
+/// Fills every parameter's envelopes of `sweep` from the runs whose
+/// RunResult::sweep names it (controllers in order of first appearance).
+void ComputeSweepEnvelopes(SweepSummary& sweep, const std::vector<RunResult>& runs);
+
 /// The suite summary (OUT/summary.json): provenance, settings and runs.
 struct SuiteSummary {
   std::string faultbench_version, git_commit, bullet_version, compiler;
@@ -143,6 +201,8 @@ struct SuiteSummary {
   /// GLIBC_TUNABLES the bench ran with (it re-executes itself to pin libm's
   /// code path; bench/README.md "Determinism").
   std::string glibc_tunables;
+  /// The sweeps among the cases (JSON key "sweeps", only when there is one).
+  std::vector<SweepSummary> sweeps;
   std::vector<RunResult> runs;
 
   nlohmann::json ToJson() const;

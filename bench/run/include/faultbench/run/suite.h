@@ -43,6 +43,10 @@ struct SuiteItem {
   /// (merged with the case's overrides), for the golden's metadata.
   std::string case_sha256;
   std::string params_sha256;
+  /// Set for a variant of a sweep (faults/README.md, "Sweeps"): recorded in
+  /// the run's summary; its golden is optional (a missing one is not a
+  /// failure, the run's notes say "no golden: sweep variant").
+  std::optional<RunSweepValues> sweep;
 };
 
 /// How the suite judges its runs.
