@@ -76,3 +76,11 @@ foreach(mutant stiffness_x110 stiffness_x200 damping_flip damping_zero lambda_on
   add_dependencies(mutation_test fb_mutant_${mutant})
 endforeach()
 add_dependencies(mutation_test faultbench faultbench_energy_aware_plugin)
+# Sweeps (faults/README.md, "Sweeps") on faults/sweeps/smoke.json: names,
+# recorded values, optional goldens, envelope tables and exit code against
+# an independent computation; a bad value is bad input naming the variant.
+faultbench_add_test(sweep_e2e_test TIER e2e SOURCES sweep_e2e_test.cpp
+  LIBS nlohmann_json::nlohmann_json TIMEOUT 300)
+target_compile_definitions(sweep_e2e_test PRIVATE FAULTBENCH_CLI="$<TARGET_FILE:faultbench>"
+  FAULTBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(sweep_e2e_test faultbench)

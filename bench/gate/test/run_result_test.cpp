@@ -400,5 +400,136 @@ TEST(SummarySchema, RejectsMissingKeysWrongVerdictsAndStrayKeys) {
   ExpectRejected("--run", runs);
 }
 
+// ------------------------------------------------------- sweeps ---
+
+// A run of sweep "sev" at (deficit, force) with the given checks' outcomes
+// and metrics.
+RunResult SweepRun(const std::string& controller, int deficit, int force,
+                   std::vector<bool> passed, std::optional<double> human,
+                   std::optional<double> loss) {
+  RunResult r = Judged();
+  r.case_name = "sev__d_" + std::to_string(deficit) + "__f_" + std::to_string(force);
+  r.controller = controller;
+  r.verdict = Verdict::kPass;
+  r.sweep = RunSweepValues{"sev", "s.json", {{"/d", deficit}, {"/f", force}}};
+  r.details->checks.clear();
+  for (bool p : passed) {
+    CheckResult c = Judged().details->checks[0];
+    c.passed = p;
+    r.details->checks.push_back(c);
+  }
+  r.metrics->peak_human_force_n = human;
+  r.metrics->impact_force_contact_loss_n = loss;
+  return r;
+}
+
+SweepSummary Sev() {
+  SweepSummary s;
+  s.name = "sev";
+  s.file = "s.json";
+  s.parameters = {{"/d", {10, 20}, {}}, {"/f", {30, 60}, {}}};
+  s.variants = {"sev__d_10__f_30", "sev__d_10__f_60", "sev__d_20__f_30", "sev__d_20__f_60"};
+  return s;
+}
+
+std::vector<RunResult> SevRuns() {
+  std::vector<RunResult> runs = {
+      SweepRun("a", 10, 30, {true, true}, 20.0, 5.0),
+      SweepRun("a", 10, 60, {true, false}, 50.0, std::nullopt),
+      SweepRun("a", 20, 30, {true}, 25.0, 7.0),
+      SweepRun("a", 20, 60, {true}, 55.0, 6.0),
+      SweepRun("b", 10, 30, {}, std::nullopt, std::nullopt),  // no checks: not safe
+      SweepRun("b", 10, 60, {true}, 1.0, 2.0),
+      SweepRun("b", 20, 30, {true}, 3.0, 4.0),
+      RunResult::Error("sev__d_20__f_60", "b", "crashed", "run error: ", false),
+  };
+  runs.back().sweep = RunSweepValues{"sev", "s.json", {{"/d", 20}, {"/f", 60}}};
+  // A run of another sweep and a plain run are not counted.
+  RunResult other = SweepRun("a", 10, 30, {false}, 99.0, 99.0);
+  other.sweep->sweep = "other";
+  runs.push_back(other);
+  runs.push_back(Judged());
+  return runs;
+}
+
+TEST(Sweep, EnvelopesAreTheLargestMetricsAndTheSafeValuesPerControllerAndValue) {
+  SweepSummary s = Sev();
+  ComputeSweepEnvelopes(s, SevRuns());
+  ASSERT_EQ(s.parameters[0].envelopes.size(), 2u);
+  // Parameter /d, controller a: value 10 has one failing check (1 of 2
+  // safe), value 20 both safe.
+  const SweepEnvelope& da = s.parameters[0].envelopes[0];
+  EXPECT_EQ(da.controller, "a");
+  ASSERT_EQ(da.rows.size(), 2u);
+  EXPECT_EQ(da.rows[0].value, 10);
+  EXPECT_EQ(da.rows[0].runs, 2);
+  EXPECT_EQ(da.rows[0].safe_runs, 1);
+  EXPECT_FALSE(da.rows[0].safe());
+  EXPECT_EQ(da.rows[0].peak_human_force_n, 50.0);
+  EXPECT_EQ(da.rows[0].impact_force_contact_loss_n, 5.0);
+  EXPECT_EQ(da.rows[1].safe_runs, 2);
+  EXPECT_TRUE(da.rows[1].safe());
+  EXPECT_EQ(da.rows[1].peak_human_force_n, 55.0);
+  EXPECT_EQ(da.rows[1].impact_force_contact_loss_n, 7.0);
+  EXPECT_EQ(da.rows[1].max_e_total_j, 0.125);
+  EXPECT_FALSE(da.rows[1].impact_force_after_push_n.has_value());
+  // Parameter /f, controller b: 30 has a run without checks, 60 an error.
+  const SweepEnvelope& fb = s.parameters[1].envelopes[1];
+  EXPECT_EQ(fb.controller, "b");
+  EXPECT_EQ(fb.rows[0].value, 30);
+  EXPECT_EQ(fb.rows[0].runs, 2);
+  EXPECT_EQ(fb.rows[0].safe_runs, 1);
+  EXPECT_EQ(fb.rows[0].peak_human_force_n, 3.0);
+  EXPECT_EQ(fb.rows[1].runs, 2);
+  EXPECT_EQ(fb.rows[1].safe_runs, 1);
+  EXPECT_EQ(fb.rows[1].impact_force_contact_loss_n, 2.0);
+  // /f, a: 30 safe (both), 60 not.
+  EXPECT_TRUE(s.parameters[1].envelopes[0].rows[0].safe());
+  EXPECT_FALSE(s.parameters[1].envelopes[0].rows[1].safe());
+  EXPECT_FALSE(SweepRunSafe(SevRuns()[7]));
+}
+
+TEST(Sweep, SweepRecordsRoundTripAndTheSchemaAcceptsThem) {
+  SuiteSummary suite = Suite();
+  suite.sweeps = {Sev()};
+  for (const RunResult& r : SevRuns()) suite.runs.push_back(r);
+  ComputeSweepEnvelopes(suite.sweeps[0], suite.runs);
+  const json j = suite.ToJson();
+  ASSERT_TRUE(j.contains("sweeps"));
+  EXPECT_EQ(j["runs"][4]["sweep"],
+            json::parse(R"({"name": "sev", "file": "s.json",
+                            "values": [{"pointer": "/d", "value": 10}, {"pointer": "/f", "value": 30}]})"));
+  EXPECT_EQ(j["sweeps"][0]["parameters"][0]["envelopes"][0]["rows"][1]["safe"], true);
+  EXPECT_EQ(SuiteSummary::FromJson(j, "summary.json").ToJson(), j);
+  EXPECT_FALSE(Suite().ToJson().contains("sweeps"));  // only with a sweep
+  EXPECT_FALSE(Judged().ToJson().contains("sweep"));
+  const Validation v = Validate("--suite", {j});
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+  json bad = j;
+  bad["sweeps"][0]["parameters"][0]["envelopes"][0]["rows"][1]["safe"] = false;
+  try {
+    SuiteSummary::FromJson(bad, "summary.json");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "summary.json: /sweeps/0/parameters/0/envelopes/0/rows/1/safe: must be true exactly "
+              "when safe_runs = runs > 0, got a boolean false");
+  }
+  std::vector<Bad> suites;
+  json k = j;
+  k["sweeps"][0]["parameters"][0]["extra"] = 1;
+  suites.push_back({"stray key in a parameter", k, "Additional properties are not allowed ('extra'"});
+  k = j;
+  k["sweeps"] = json::array();
+  suites.push_back({"empty sweeps", k, "/sweeps: [] should be non-empty"});
+  k = j;
+  k["runs"][4]["sweep"].erase("values");
+  suites.push_back({"run sweep without values", k, "/runs/4/sweep: 'values' is a required property"});
+  k = j;
+  k["sweeps"][0]["variants"][0] = "Bad-Name";
+  suites.push_back({"variant not a case name", k, "/sweeps/0/variants/0: 'Bad-Name' does not match"});
+  ExpectRejected("--suite", suites);
+}
+
 }  // namespace
 }  // namespace faultbench
