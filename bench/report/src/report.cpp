@@ -1209,7 +1209,17 @@ std::vector<ManifestEntry> BuildManifest(const std::filesystem::path& out, const
   }
   std::set<std::string> cases;
   for (const report::RunView& r : s.runs) {
-    if (cases.insert(r.case_name).second) {
+    // A sweep variant's case is its sweep file (once).
+    if (!r.sweep_file.empty()) {
+      if (cases.insert("sweep file " + r.sweep_file).second) {
+        if (std::filesystem::exists(r.sweep_file)) {
+          outside("case", r.sweep_file);
+        } else {
+          deviations->push_back("sweep " + r.sweep_file + " (of case " + r.case_name +
+                                "): not found: not in the manifest");
+        }
+      }
+    } else if (cases.insert(r.case_name).second) {
       const std::filesystem::path c = DataFile("faults/cases/" + r.case_name + ".json");
       if (std::filesystem::exists(c)) {
         outside("case", c);

@@ -87,6 +87,7 @@ RunView ReadRun(const Reader& r, const nlohmann::json& j, const std::string& p) 
   run.reasons = r.Strings(j, p, "reasons");
   run.wall_s = r.Number(j, p, "wall_s");
   run.input_error = j.contains("input_error");
+  if (j.contains("sweep")) run.sweep_file = r.String(r.Need(j, p, "sweep"), p + "/sweep", "file");
   // An error record (bad input, crash, interrupt) carries nothing else.
   run.full = !(run.verdict == "error" && !j.contains("checks"));
   if (!run.full) return run;

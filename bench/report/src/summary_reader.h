@@ -40,6 +40,9 @@ struct RunView {
   /// controller, status, message, verdict and reasons are known.
   bool full = false;
   bool input_error = false;
+  /// The sweep file of a sweep variant's run (its "sweep" record); empty
+  /// for a run of a plain case.
+  std::string sweep_file;
   double duration_s = 0.0;
   /// trace.csv's name in the run folder; empty when the run wrote none,
   /// then `trace_not_written` says why.
