@@ -189,10 +189,22 @@ int RunDemoCommand(const fb::DemoOptions& options, const std::filesystem::path& 
 std::filesystem::path ResolveCase(const std::string& arg) {
   if (arg.find('/') != std::string::npos || arg.ends_with(".json")) return arg;
   const std::filesystem::path file = fb::DefaultCasesDir() / (arg + ".json");
+  // A shipped sweep (faults/sweeps/) by name, when no case has that name.
+  const std::filesystem::path sweep = fb::DataFile("faults/sweeps") / (arg + ".json");
+  if (!std::filesystem::exists(file) && std::filesystem::exists(sweep)) return sweep;
   if (!std::filesystem::exists(file)) {
     std::string known;
     for (const auto& f : fb::DefaultCaseFiles()) known += (known.empty() ? "" : ", ") + f.stem().string();
+    std::vector<std::string> sweeps;
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(sweep.parent_path(), ec)) {
+      if (entry.path().extension() == ".json") sweeps.push_back(entry.path().stem().string());
+    }
+    std::sort(sweeps.begin(), sweeps.end());
+    std::string sweep_names;
+    for (const std::string& n : sweeps) sweep_names += (sweep_names.empty() ? "" : ", ") + n;
     throw fb::InputError("--case " + arg + ": no such case; shipped cases: " + known +
+                         "; shipped sweeps: " + (sweep_names.empty() ? "none" : sweep_names) +
                          " (or give a path to a .json file)");
   }
   return file;

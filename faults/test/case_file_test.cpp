@@ -140,7 +140,7 @@ TEST(CaseFile, UnknownTopLevelKey) {
   EXPECT_EQ(LoadError(doc),
             "x.json: /durations = 3: unknown key; allowed: name, description, duration_s, "
             "controller_overrides, faults, body_regions, expected_failures, golden_tolerances, "
-            "task_expectations");
+            "task_expectations, sweep");
 }
 
 TEST(CaseFile, UnknownKeyInFault) {

@@ -213,6 +213,15 @@ TEST(SweepE2E, SmokeSweepExpandsRunsJudgesAndTabulates) {
 
   const auto valid = faultbench::testing::ValidateSummaryFolder(out);
   EXPECT_EQ(valid.exit_code, 0) << valid.output;
+
+  // The report's manifest lists the sweep file as the variants' case file.
+  std::ifstream manifest_in(out / "manifest.sha256");
+  std::stringstream manifest;
+  manifest << manifest_in.rdbuf();
+  EXPECT_NE(manifest.str().find("  " + std::to_string(fs::file_size(SmokeFile())) + "  case  " +
+                                fs::absolute(SmokeFile()).lexically_normal().string() + "\n"),
+            std::string::npos)
+      << manifest.str();
 }
 
 TEST(SweepE2E, ABadValueIsBadInputNamingTheVariant) {
@@ -236,6 +245,13 @@ TEST(SweepE2E, ABadValueIsBadInputNamingTheVariant) {
   EXPECT_NE(run.output.find(message), std::string::npos) << run.output;
   // Nothing ran on it.
   EXPECT_FALSE(fs::exists(dir / "out" / "smoke__length_deficit_mm_21__force_limit_n_30"));
+  // A shipped sweep is found by name; an unknown name lists them.
+  const auto unknown = faultbench::testing::RunFaultbench(
+      "run --case no_such_sweep --out " + (dir / "out2").string(), dir / "u.log");
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+  EXPECT_NE(unknown.output.find("; shipped sweeps: severity, smoke (or give a path to a .json file)"),
+            std::string::npos)
+      << unknown.output;
 }
 
 }  // namespace
