@@ -161,6 +161,7 @@ TEST(SweepE2E, SmokeSweepExpandsRunsJudgesAndTabulates) {
   EXPECT_EQ(s["parameters"][1]["pointer"], kForce);
   EXPECT_EQ(s["parameters"][1]["values"], json({30, 60}));
   std::vector<std::string> envelope_lines;  // expected CLI lines, in order
+  std::vector<std::string> markdown_lines;  // expected summary.md lines
   for (size_t p = 0; p < 2; ++p) {
     const json& param = s["parameters"][p];
     ASSERT_EQ(param["envelopes"].size(), kControllers.size());
@@ -199,6 +200,9 @@ TEST(SweepE2E, SmokeSweepExpandsRunsJudgesAndTabulates) {
       }
       envelope_lines.push_back("    safe operating envelope: " +
                                (safe_values.empty() ? std::string("none") : safe_values));
+      markdown_lines.push_back("`" + param["pointer"].get<std::string>() + "`, " + kControllers[k] +
+                               ": safe operating envelope " +
+                               (safe_values.empty() ? std::string("none") : safe_values) + "\n");
     }
   }
   // The CLI prints the same envelopes, in the same order, after the run table.
@@ -213,6 +217,15 @@ TEST(SweepE2E, SmokeSweepExpandsRunsJudgesAndTabulates) {
 
   const auto valid = faultbench::testing::ValidateSummaryFolder(out);
   EXPECT_EQ(valid.exit_code, 0) << valid.output;
+
+  // The report's summary.md holds the same envelopes.
+  std::ifstream md_in(out / "summary.md");
+  std::stringstream md;
+  md << md_in.rdbuf();
+  EXPECT_NE(md.str().find("### Sweep smoke (" + smoke + ", 4 variants)"), std::string::npos);
+  for (const std::string& line : markdown_lines) {
+    EXPECT_NE(md.str().find("\n" + line), std::string::npos) << line << "\n" << md.str();
+  }
 
   // The report's manifest lists the sweep file as the variants' case file.
   std::ifstream manifest_in(out / "manifest.sha256");

@@ -289,8 +289,8 @@ json SweepSummaryToJson(const SweepSummary& s) {
   return {{"name", s.name}, {"file", s.file}, {"parameters", parameters}, {"variants", s.variants}};
 }
 
-SweepSummary SweepSummaryFromJson(const json& value, const std::string& source,
-                                  const std::string& pointer) {
+SweepSummary ReadSweepSummary(const json& value, const std::string& source,
+                              const std::string& pointer) {
   ObjectReader r(value, source, pointer);
   SweepSummary s;
   s.name = r.String("name");
@@ -418,6 +418,11 @@ RunResult RunResult::Error(const std::string& case_name, const std::string& cont
   r.reasons = {reason_prefix + message};
   r.input_error = input_error;
   return r;
+}
+
+SweepSummary SweepSummaryFromJson(const json& value, const std::string& source,
+                                  const std::string& pointer) {
+  return ReadSweepSummary(value, source, pointer);
 }
 
 bool SweepRunSafe(const RunResult& run) {
@@ -626,7 +631,7 @@ SuiteSummary SuiteSummary::FromJson(const json& value, const std::string& source
     const json& sweeps = r.Array("sweeps");
     if (sweeps.empty()) r.Fail(r.Pointer("sweeps"), sweeps, "must be absent when there is no sweep");
     for (size_t i = 0; i < sweeps.size(); ++i) {
-      s.sweeps.push_back(SweepSummaryFromJson(sweeps[i], source, "/sweeps/" + std::to_string(i)));
+      s.sweeps.push_back(ReadSweepSummary(sweeps[i], source, "/sweeps/" + std::to_string(i)));
     }
   }
   const json& runs = r.Array("runs");

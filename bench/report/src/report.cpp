@@ -298,6 +298,8 @@ class Builder {
   }
   void Cover();
   void Scope();
+  void Sweeps();
+  std::string SweepsMarkdown() const;
   void Verdict();
   void Standards();
   void System();
@@ -893,6 +895,75 @@ void Builder::RunPage(const RunData& d) {
   h_ += "</section>";
 }
 
+// The sweeps' envelope tables (summary.json "sweeps"): per swept parameter
+// and controller the largest metrics per value and the safe operating
+// envelope. Only when the suite has a sweep.
+namespace {
+std::string EnvelopeNum(const std::optional<double>& v) { return v ? Num(*v) : "—"; }
+std::string EnvelopeValues(const SweepEnvelope& e) {
+  std::string safe;
+  for (const SweepEnvelopeRow& row : e.rows) {
+    if (row.safe()) safe += (safe.empty() ? "" : ", ") + row.value.dump();
+  }
+  return safe.empty() ? "none" : safe;
+}
+}  // namespace
+
+void Builder::Sweeps() {
+  if (s_.sweeps.empty()) return;
+  h_ += "<section id=\"sweeps\"><h2>Sweeps: safe operating envelope</h2><p class=\"note\">Per swept "
+        "parameter and controller, over every variant at a value (the other parameters at all of "
+        "theirs): the largest peak human force, impact forces after the contact loss and after the "
+        "push, and total energy; a value is safe when every check of every run at it passes.</p>";
+  for (const SweepSummary& sweep : s_.sweeps) {
+    h_ += "<h3>" + H(sweep.name) + " <small>(" + H(sweep.file) + ", " +
+          std::to_string(sweep.variants.size()) + " variants)</small></h3>";
+    for (const SweepParameterSummary& p : sweep.parameters) {
+      for (const SweepEnvelope& e : p.envelopes) {
+        h_ += "<table class=\"grid sweep\"><caption>" + H(p.pointer) + ", " + H(e.controller) +
+              ": safe operating envelope " + H(EnvelopeValues(e)) +
+              "</caption><thead><tr><th>value</th><th>runs</th><th>safe</th><th>peak human force "
+              "(N)</th><th>impact after loss (N)</th><th>impact after push (N)</th><th>E_total "
+              "(J)</th><th>envelope</th></tr></thead><tbody>";
+        for (const SweepEnvelopeRow& row : e.rows) {
+          h_ += "<tr><td>" + H(row.value.dump()) + "</td><td>" + std::to_string(row.runs) +
+                "</td><td>" + std::to_string(row.safe_runs) + "</td><td>" +
+                EnvelopeNum(row.peak_human_force_n) + "</td><td>" +
+                EnvelopeNum(row.impact_force_contact_loss_n) + "</td><td>" +
+                EnvelopeNum(row.impact_force_after_push_n) + "</td><td>" +
+                EnvelopeNum(row.max_e_total_j) + "</td><td>" + (row.safe() ? "safe" : "—") +
+                "</td></tr>";
+        }
+        h_ += "</tbody></table>";
+      }
+    }
+  }
+  h_ += "</section>";
+}
+
+std::string Builder::SweepsMarkdown() const {
+  std::string m;
+  for (const SweepSummary& sweep : s_.sweeps) {
+    m += "\n### Sweep " + sweep.name + " (" + sweep.file + ", " +
+         std::to_string(sweep.variants.size()) + " variants)\n";
+    for (const SweepParameterSummary& p : sweep.parameters) {
+      for (const SweepEnvelope& e : p.envelopes) {
+        m += "\n`" + p.pointer + "`, " + e.controller + ": safe operating envelope " +
+             EnvelopeValues(e) + "\n\n| value | runs | safe | F_human (N) | F_loss (N) | F_push (N) "
+             "| E_total (J) | envelope |\n|---|---|---|---|---|---|---|---|\n";
+        for (const SweepEnvelopeRow& row : e.rows) {
+          m += "| " + row.value.dump() + " | " + std::to_string(row.runs) + " | " +
+               std::to_string(row.safe_runs) + " | " + EnvelopeNum(row.peak_human_force_n) + " | " +
+               EnvelopeNum(row.impact_force_contact_loss_n) + " | " +
+               EnvelopeNum(row.impact_force_after_push_n) + " | " + EnvelopeNum(row.max_e_total_j) +
+               " | " + (row.safe() ? "safe" : "—") + " |\n";
+        }
+      }
+    }
+  }
+  return m;
+}
+
 void Builder::Paper() {
   h_ += "<section id=\"paper\"><h2>6. Comparison with the paper</h2>";
   std::map<std::string, const RunView*> pp;
@@ -1118,6 +1189,7 @@ std::string Builder::Html() {
   Standards();
   System();
   ContactTable();
+  Sweeps();
   h_ += "<div id=\"runs-pages\">";
   for (const RunData& d : runs_) RunPage(d);
   h_ += "</div>";
@@ -1157,6 +1229,7 @@ std::string Builder::Markdown(const std::string& html_path) {
          " | " + (closest ? cell(closest->name + " " + MarginText(*closest)) : "—") + " | " +
          (r.reasons.empty() ? "—" : cell(r.reasons.front())) + " |\n";
   }
+  m += SweepsMarkdown();
   m += "\n### Closest margins\n\n| run | check | value | limit | margin |\n|---|---|---|---|---|\n";
   for (const auto& [r, c] : ClosestMargins(8)) {
     m += "| " + RunId(*r) + " | " + c->name + " | " + Num(c->value) + " " + c->unit + " | " + Num(c->limit) +

@@ -185,6 +185,13 @@ SuiteView ReadSuite(const std::filesystem::path& out) {
   s.wall_s = r.Number(j, "", "wall_s");
   s.control_dt_s = r.Number(j, "", "control_dt_s");
   s.physics_substeps = static_cast<int>(r.Number(j, "", "physics_substeps"));
+  if (j.contains("sweeps")) {
+    const nlohmann::json& sweeps = j.at("sweeps");
+    if (!sweeps.is_array()) r.Fail("/sweeps", "must be an array");
+    for (size_t i = 0; i < sweeps.size(); ++i) {
+      s.sweeps.push_back(SweepSummaryFromJson(sweeps[i], s.file.string(), "/sweeps/" + std::to_string(i)));
+    }
+  }
   const nlohmann::json& runs = r.Need(j, "", "runs");
   if (!runs.is_array()) r.Fail("/runs", "must be an array");
   for (size_t i = 0; i < runs.size(); ++i) {

@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "faultbench/gate/run_result.h"
+
 namespace faultbench::report {
 
 struct CheckView {
@@ -70,6 +72,8 @@ struct SuiteView {
   int jobs = 0, physics_substeps = 0;
   double wall_s = 0.0, control_dt_s = 0.0;
   std::vector<RunView> runs;
+  /// The sweeps with their envelope tables (absent: none).
+  std::vector<SweepSummary> sweeps;
 };
 
 /// Reads OUT/summary.json and checks each completed run's record against its

@@ -180,6 +180,11 @@ struct SweepSummary {
   std::vector<std::string> variants;
 };
 
+/// SweepSummary as SuiteSummary::ToJson writes it (an entry of "sweeps"),
+/// back; strict as RunResult::FromJson.
+SweepSummary SweepSummaryFromJson(const nlohmann::json& json, const std::string& source,
+                                  const std::string& pointer);
+
 /// Whether a run counts as safe in an envelope table (SweepEnvelopeRow).
 bool SweepRunSafe(const RunResult& run);
 
