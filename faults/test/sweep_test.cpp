@@ -105,7 +105,7 @@ TEST(Sweep, ValueSpellings) {
   EXPECT_EQ(SweepValueSpelling(true, 1), "true");
 }
 
-TEST(Sweep, SharedLastTokensAreLabelledByTheWholePointer) {
+TEST(Sweep, SharedLastTokensAreLabelledWithThePointersInitials) {
   const SweepExpansion e = ExpandSweep(
       WithSweep({{"/faults/1/params/direction_deg", {0, 90}},
                  {"/faults/2/params/direction_deg", {-90}},
