@@ -49,6 +49,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/faultbench-plugin-sdk.pc
 set(FB_SHARE ${CMAKE_INSTALL_DATADIR}/faultbench)
 install(FILES urdf/panda_drill.urdf DESTINATION ${FB_SHARE}/urdf)
 install(DIRECTORY faults/cases/ DESTINATION ${FB_SHARE}/faults/cases)
+install(DIRECTORY faults/sweeps/ DESTINATION ${FB_SHARE}/faults/sweeps)
 install(FILES bench/data/iso_ts_15066.json DESTINATION ${FB_SHARE}/bench/data)
 install(DIRECTORY golden/ DESTINATION ${FB_SHARE}/golden
         FILES_MATCHING PATTERN "*.golden" PATTERN "*.unapproved.golden" EXCLUDE)

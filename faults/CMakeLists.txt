@@ -13,6 +13,7 @@ faultbench_add_library(faults
     src/lateral_slip.cpp
     src/model_params.cpp
     src/stripped_head.cpp
+    src/sweep.cpp
     src/timeline.cpp
   PUBLIC faultbench::task)
 

@@ -87,6 +87,7 @@ RunView ReadRun(const Reader& r, const nlohmann::json& j, const std::string& p) 
   run.reasons = r.Strings(j, p, "reasons");
   run.wall_s = r.Number(j, p, "wall_s");
   run.input_error = j.contains("input_error");
+  if (j.contains("sweep")) run.sweep_file = r.String(r.Need(j, p, "sweep"), p + "/sweep", "file");
   // An error record (bad input, crash, interrupt) carries nothing else.
   run.full = !(run.verdict == "error" && !j.contains("checks"));
   if (!run.full) return run;
@@ -184,6 +185,13 @@ SuiteView ReadSuite(const std::filesystem::path& out) {
   s.wall_s = r.Number(j, "", "wall_s");
   s.control_dt_s = r.Number(j, "", "control_dt_s");
   s.physics_substeps = static_cast<int>(r.Number(j, "", "physics_substeps"));
+  if (j.contains("sweeps")) {
+    const nlohmann::json& sweeps = j.at("sweeps");
+    if (!sweeps.is_array()) r.Fail("/sweeps", "must be an array");
+    for (size_t i = 0; i < sweeps.size(); ++i) {
+      s.sweeps.push_back(SweepSummaryFromJson(sweeps[i], s.file.string(), "/sweeps/" + std::to_string(i)));
+    }
+  }
   const nlohmann::json& runs = r.Need(j, "", "runs");
   if (!runs.is_array()) r.Fail("/runs", "must be an array");
   for (size_t i = 0; i < runs.size(); ++i) {

@@ -12,6 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "faultbench/gate/run_result.h"
+
 namespace faultbench::report {
 
 struct CheckView {
@@ -40,6 +42,9 @@ struct RunView {
   /// controller, status, message, verdict and reasons are known.
   bool full = false;
   bool input_error = false;
+  /// The sweep file of a sweep variant's run (its "sweep" record); empty
+  /// for a run of a plain case.
+  std::string sweep_file;
   double duration_s = 0.0;
   /// trace.csv's name in the run folder; empty when the run wrote none,
   /// then `trace_not_written` says why.
@@ -67,6 +72,8 @@ struct SuiteView {
   int jobs = 0, physics_substeps = 0;
   double wall_s = 0.0, control_dt_s = 0.0;
   std::vector<RunView> runs;
+  /// The sweeps with their envelope tables (absent: none).
+  std::vector<SweepSummary> sweeps;
 };
 
 /// Reads OUT/summary.json and checks each completed run's record against its

@@ -315,6 +315,10 @@ MergePlan PlanMerge(const std::vector<fs::path>& inputs, const fs::path& out) {
     m.runs.push_back(std::move(r));
     plan.run_sources.push_back(e->shard->dir);
   }
+  // Each shard's sweep tables cover only its runs (the sweeps themselves,
+  // from the same case files, are the same in every shard): the merged
+  // tables are those of all runs, as on one machine.
+  for (SweepSummary& sweep : m.sweeps) ComputeSweepEnvelopes(sweep, m.runs);
   return plan;
 }
 
