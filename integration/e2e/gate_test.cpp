@@ -77,40 +77,37 @@ TEST(Gate, FreshGoldenPassesAndAForceScaledBy12Fails) {
   const fs::path& dir = scratch.path();
   const fs::path golden = BlessNominal(dir);
   EXPECT_EQ(RunNominal(dir, "", 0), "");
-  // Scale the envelope of one force signal (f_tool_z) by 1.2 in the file.
+  // Scale the envelope of one force signal (f_ext_z) by 1.2 in the file:
+  // the rows of its block, up to the next block's header line.
   std::ifstream in(golden);
   std::stringstream out;
   std::string line;
-  std::vector<size_t> columns;
-  bool in_csv = false;
+  bool in_block = false;
+  size_t rows = 0;
   while (std::getline(in, line)) {
-    if (!in_csv && line.rfind("t_s,", 0) == 0) {
-      in_csv = true;
-      std::stringstream header(line);
-      std::string name;
-      for (size_t i = 0; std::getline(header, name, ','); ++i) {
-        if (name == "f_tool_z_min" || name == "f_tool_z_max") columns.push_back(i);
-      }
+    if (line.rfind("# ", 0) == 0 && line.find(": t_s,min,max") != std::string::npos) {
+      in_block = line == "# f_ext_z (N): t_s,min,max";
       out << line << "\n";
       continue;
     }
-    if (in_csv) {
+    if (in_block) {
       std::stringstream row(line);
       std::string cell;
       std::vector<std::string> cells;
       while (std::getline(row, cell, ',')) cells.push_back(cell);
-      for (size_t c : columns) {
+      for (size_t c : {1, 2}) {
         char buffer[64];
         std::snprintf(buffer, sizeof(buffer), "%.7g", 1.2 * std::stod(cells[c]));
         cells[c] = buffer;
       }
       for (size_t i = 0; i < cells.size(); ++i) out << (i ? "," : "") << cells[i];
       out << "\n";
+      ++rows;
     } else {
       out << line << "\n";
     }
   }
-  ASSERT_EQ(columns.size(), 2u);
+  ASSERT_GT(rows, 0u);
   in.close();
   // As edited, the checksum in line 1 no longer matches: the run fails on it.
   std::ofstream(golden) << out.str();
@@ -118,10 +115,10 @@ TEST(Gate, FreshGoldenPassesAndAForceScaledBy12Fails) {
   // With the checksum recomputed, the comparison itself catches the change.
   const std::string edited = out.str();
   const std::string body = edited.substr(edited.find('\n') + 1);
-  std::ofstream(golden) << "# faultbench golden v2 sha256:" + faultbench::Sha256Hex(body) + "\n" +
+  std::ofstream(golden) << "# faultbench golden v3 sha256:" + faultbench::Sha256Hex(body) + "\n" +
                                body;
   const std::string reasons = RunNominal(dir, "", 1);
-  EXPECT_NE(reasons.find("f_tool_z"), std::string::npos) << reasons;
+  EXPECT_NE(reasons.find("f_ext_z"), std::string::npos) << reasons;
   EXPECT_NE(reasons.find("leaves its band first at t ="), std::string::npos) << reasons;
   // The run's own golden is written to the output folder for review, never
   // into the golden folder.

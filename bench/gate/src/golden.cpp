@@ -22,9 +22,10 @@ namespace faultbench {
 namespace {
 
 // Line 1 of a golden: the tag and the SHA-256 of every byte after line 1.
-constexpr std::string_view kFormatTag = "# faultbench golden v2";
+constexpr std::string_view kFormatTag = "# faultbench golden v3";
 constexpr std::string_view kChecksumKey = " sha256:";
-constexpr std::string_view kOldFormatTag = "# faultbench golden v1";
+constexpr std::string_view kV1FormatTag = "# faultbench golden v1";
+constexpr std::string_view kV2FormatTag = "# faultbench golden v2";
 
 bool StartsWith(std::string_view s, std::string_view prefix) {
   return s.substr(0, prefix.size()) == prefix;
@@ -42,32 +43,22 @@ struct Family {
 
 // The documented defaults of golden.h, one place.
 constexpr Family kForce{"N", {1.0, 0.05, 0.02}};
-constexpr Family kMoment{"N·m", {0.1, 0.05, 0.02}};
 constexpr Family kPosition{"m", {0.001, 0.0, 0.02}};
 constexpr Family kScrewRise{"m", {0.0002, 0.0, 0.02}};
 constexpr Family kEnergy{"J", {0.01, 0.05, 0.02}};
 constexpr Family kPower{"W", {0.05, 0.05, 0.02}};
-constexpr Family kScaling{"1", {0.02, 0.0, 0.02}};
 
-bool IsScalingName(std::string_view name) {
-  return name == "ctl_energy_scaling" || name == "ctl_damping_scaling" ||
-         name == "ctl_power_scaling";
-}
-
-// Family of a column, or empty if it is not a golden signal.
+// Family of a column, or empty if it is not a golden signal (golden.h,
+// SelectGoldenSignals: what a check, metric or promise reads).
 std::optional<Family> FamilyOf(std::string_view c) {
-  if (StartsWith(c, "f_")) return kForce;
-  if (StartsWith(c, "m_ext_")) return kMoment;
+  if (c == "f_ext_x" || c == "f_ext_y" || c == "f_ext_z") return kForce;
+  if (StartsWith(c, "f_") && EndsWith(c, "_peak") && c.size() > 7) return kForce;
   if (c == "tcp_x" || c == "tcp_y" || c == "tcp_z") return kPosition;
   if (c == "screw_rise_m") return kScrewRise;
-  if (c == "e_kin_j" || c == "w_ctrl_j") return kEnergy;
-  if (c == "p_ctrl_w") return kPower;
-  if (StartsWith(c, "ctl_")) {
-    if (IsScalingName(c)) return kScaling;
-    if (EndsWith(c, "_n")) return kForce;
-    if (EndsWith(c, "_j")) return kEnergy;
-    if (EndsWith(c, "_w")) return kPower;
+  if (c == "e_kin_j" || c == "w_ctrl_j" || c == "ctl_u_spring_j" || c == "ctl_e_tank_j") {
+    return kEnergy;
   }
+  if (c == "ctl_tank_flow_w") return kPower;
   return std::nullopt;
 }
 
@@ -141,21 +132,26 @@ double Band(const GoldenTolerance& t, double resolution, double g) {
   return t.abs + t.rel * std::abs(g) + rounding;
 }
 
-size_t ShiftWindows(double shift_s, double window_s) {
-  return static_cast<size_t>(std::ceil(shift_s / window_s - 1e-9));
+// The shift tolerance in whole control ticks (rounded up).
+std::uint64_t ShiftRows(double shift_s, double dt) {
+  return static_cast<std::uint64_t>(std::ceil(shift_s / dt - 1e-9));
 }
 
 // --------------------------------------------------------------- envelope
 
-struct Envelope {
+struct FineEnvelope {
   std::vector<double> min, max;
 };
 
-Envelope MakeEnvelope(const Trace& trace, size_t column, size_t window_ticks) {
-  Envelope e;
-  const size_t rows = trace.num_rows();
-  for (size_t start = 0; start < rows; start += window_ticks) {
-    const size_t end = std::min(rows, start + window_ticks);
+// Envelope of `column` over fine windows [w·fine, (w+1)·fine) of the first
+// `rows` rows (the last window may be shorter).
+FineEnvelope MakeFineEnvelope(const Trace& trace, size_t column, size_t rows, size_t fine) {
+  FineEnvelope e;
+  const size_t n = (rows + fine - 1) / fine;
+  e.min.reserve(n);
+  e.max.reserve(n);
+  for (size_t start = 0; start < rows; start += fine) {
+    const size_t end = std::min(rows, start + fine);
     double lo = trace.at(start, column), hi = lo;
     bool nan = std::isnan(lo);
     for (size_t r = start + 1; r < end; ++r) {
@@ -171,65 +167,216 @@ Envelope MakeEnvelope(const Trace& trace, size_t column, size_t window_ticks) {
   return e;
 }
 
+// How far a segment's envelope may stand out from what the fine windows in
+// it see within ±shift: kGoldenQuietSpread of the signal's band at the
+// segment's smaller |value| (abs alone when the segment spans 0).
+double QuietLimit(const GoldenTolerance& t, double lo, double hi) {
+  const double level = (lo <= 0.0 && hi >= 0.0) ? 0.0 : std::min(std::abs(lo), std::abs(hi));
+  return kGoldenQuietSpread * (t.abs + t.rel * level);
+}
+
+// First and one-past-last fine window whose rows meet [a - shift, b + shift)
+// for fine window w = [a, b) (the comparison's neighbourhood).
+std::pair<size_t, size_t> Neighbourhood(size_t w, size_t n, size_t fine, std::uint64_t shift) {
+  const std::uint64_t a = w * fine, b = a + fine;
+  const std::uint64_t from = a >= shift ? a - shift : 0;
+  const size_t first = static_cast<size_t>(from / fine);
+  const size_t last = static_cast<size_t>(std::min<std::uint64_t>(n, (b + shift + fine - 1) / fine));
+  return {first, last};
+}
+
+// The envelope each fine window sees within ±shift: what the comparison
+// holds a run to at that place when the golden is fine there.
+FineEnvelope ShiftedEnvelope(const FineEnvelope& e, size_t fine, std::uint64_t shift) {
+  FineEnvelope out;
+  const size_t n = e.min.size();
+  out.min.resize(n);
+  out.max.resize(n);
+  for (size_t w = 0; w < n; ++w) {
+    const auto [first, last] = Neighbourhood(w, n, fine, shift);
+    double lo = e.min[first], hi = e.max[first];
+    for (size_t j = first + 1; j < last; ++j) {
+      lo = std::min(lo, e.min[j]);
+      hi = std::max(hi, e.max[j]);
+    }
+    out.min[w] = lo;
+    out.max[w] = hi;
+  }
+  return out;
+}
+
+// Adaptive segments of one signal over its fine envelope: fixed blocks of
+// `block` fine windows, each halved until its pieces are quiet or one fine
+// window long. A piece is quiet if every fine window in it or within ±shift
+// of it (every place the comparison holds to it) sees, within ±shift,
+// values within QuietLimit of the piece's min and of its max: the piece's
+// envelope then stands for each of those places to within that much, and
+// the comparison's band is at most QuietLimit wider than with 5 ms
+// segments (a level that holds, a slow drift, a steady oscillation are one
+// segment; an impact, a step or a fast motion is cut down to 5 ms).
+struct Segment {
+  size_t first = 0;
+  double lo = 0.0, hi = 0.0;
+};
+
+// Segments of fine windows [a, a + len) (cut at the envelope's end): the
+// whole if it is quiet or one window, else its two halves (len is a power
+// of two and a a multiple of it: the grid is fixed).
+void SplitQuiet(const FineEnvelope& e, const FineEnvelope& seen, size_t a, size_t len,
+                size_t fine, std::uint64_t shift, const GoldenTolerance& tol,
+                std::vector<Segment>* out) {
+  const size_t b = std::min(e.min.size(), a + len);
+  double lo = e.min[a], hi = e.max[a];
+  for (size_t w = a + 1; w < b; ++w) {
+    lo = std::min(lo, e.min[w]);
+    hi = std::max(hi, e.max[w]);
+  }
+  // Every window the comparison holds to this segment: those in it and
+  // those within ±shift of it.
+  bool quiet = true;
+  const double limit = QuietLimit(tol, lo, hi);
+  const size_t from = Neighbourhood(a, e.min.size(), fine, shift).first;
+  const size_t to = Neighbourhood(b - 1, e.min.size(), fine, shift).second;
+  for (size_t w = from; w < to && quiet && len > 1; ++w) {
+    quiet = hi - seen.max[w] <= limit && seen.min[w] - lo <= limit;
+  }
+  if (len == 1 || quiet) {
+    out->push_back({a, lo, hi});
+    return;
+  }
+  const size_t half = len / 2;
+  SplitQuiet(e, seen, a, half, fine, shift, tol, out);
+  if (a + half < e.min.size()) SplitQuiet(e, seen, a + half, half, fine, shift, tol, out);
+}
+
+std::vector<Segment> Segments(const FineEnvelope& e, size_t fine, size_t block, std::uint64_t shift,
+                              const GoldenTolerance& tol) {
+  const FineEnvelope seen = ShiftedEnvelope(e, fine, shift);
+  std::vector<Segment> out;
+  for (size_t a = 0; a < e.min.size(); a += block) {
+    SplitQuiet(e, seen, a, block, fine, shift, tol, &out);
+  }
+  return out;
+}
+
 // ----------------------------------------------------------- comparison
 
 struct SeriesCheck {
   size_t failed = 0;
-  /// Per window: 1 if this side is out of band there.
+  /// Per fine window of the run: 1 if this side is out of band there.
   std::vector<char> out_of_band;
-  size_t first = 0;
-  size_t worst = 0;
+  double first_s = 0.0;
+  double worst_s = 0.0;
   double worst_dev = -1.0, worst_run = 0.0, worst_golden = 0.0, worst_band = 0.0;
 };
 
-// One side (min or max) of one signal: every run window value needs a golden
-// value within band at a window within ±k, and every golden window value a
-// run value (so a peak that vanished fails as well as one that appeared).
-void CheckSeries(const std::vector<double>& run, const std::vector<double>& golden,
-                 const GoldenTolerance& tol, double resolution, size_t k, SeriesCheck* out) {
-  const size_t n = std::min(run.size(), golden.size());
-  out->out_of_band.assign(n, 0);
-  auto consider = [&](size_t i, double r, double g, double band) {
+// A golden signal's segments as row ranges.
+struct GoldenRows {
+  std::vector<std::uint64_t> begin, end;
+};
+
+GoldenRows RowsOf(const GoldenSignal& s, std::uint64_t trace_rows) {
+  GoldenRows g;
+  g.begin = s.start_row;
+  g.end.resize(s.start_row.size());
+  for (size_t i = 0; i < s.start_row.size(); ++i) {
+    g.end[i] = i + 1 < s.start_row.size() ? s.start_row[i + 1] : trace_rows;
+  }
+  return g;
+}
+
+// One side (`upper`: max, else min) of one signal, both directions (golden.h,
+// CompareToGolden). `run` is the run's fine envelope side over `windows`
+// fine windows; `golden` the golden's side per segment; `compared` the
+// golden segments (a prefix) whose rows both runs cover; `shift` in rows.
+void CheckSide(bool upper, const std::vector<double>& run, size_t windows, size_t fine,
+               const GoldenRows& rows, const std::vector<double>& golden,
+               const std::vector<double>& other_side, size_t compared,
+               const GoldenTolerance& tol, double resolution, std::uint64_t shift, double dt,
+               SeriesCheck* out) {
+  out->out_of_band.assign(windows, 0);
+  auto record = [&](double t, size_t w_from, size_t w_to, double r, double g, double band) {
     double dev = std::abs(r - g);
     if (std::isnan(dev)) dev = std::numeric_limits<double>::infinity();
-    if (out->failed == 0 || i < out->first) out->first = i;
+    if (out->failed == 0 || t < out->first_s) out->first_s = t;
     if (dev > out->worst_dev) {
       out->worst_dev = dev;
-      out->worst = i;
+      out->worst_s = t;
       out->worst_run = r;
       out->worst_golden = g;
       out->worst_band = band;
     }
+    ++out->failed;
+    for (size_t w = w_from; w < w_to && w < windows; ++w) out->out_of_band[w] = 1;
   };
-  for (size_t i = 0; i < n; ++i) {
-    const size_t lo = i >= k ? i - k : 0, hi = std::min(n - 1, i + k);
-    // Run value against nearby golden values.
-    double best = std::numeric_limits<double>::infinity();
-    size_t best_j = i;
-    for (size_t j = lo; j <= hi; ++j) {
-      const double excess = std::abs(run[i] - golden[j]) - Band(tol, resolution, golden[j]);
-      if (excess < best) best = excess, best_j = j;
+  const size_t n = golden.size();
+  // The run inside the golden: each fine window against the neighbouring
+  // segments' band.
+  size_t first_j = 0;
+  for (size_t w = 0; w < windows; ++w) {
+    const std::uint64_t a = w * fine, b = a + fine;
+    const std::uint64_t from = a >= shift ? a - shift : 0;
+    while (first_j < n && rows.end[first_j] <= from) ++first_j;
+    double limit = upper ? -std::numeric_limits<double>::infinity()
+                         : std::numeric_limits<double>::infinity();
+    size_t best = first_j;
+    for (size_t j = first_j; j < n && rows.begin[j] < b + shift; ++j) {
+      const double band = Band(tol, resolution, golden[j]);
+      const double l = upper ? golden[j] + band : golden[j] - band;
+      if (upper ? l > limit : l < limit) limit = l, best = j;
     }
-    bool fail = !(best <= 0.0);
-    double fr = run[i], fg = golden[best_j], fb = Band(tol, resolution, golden[best_j]);
-    // Golden value against nearby run values.
-    const double band_i = Band(tol, resolution, golden[i]);
-    best = std::numeric_limits<double>::infinity();
-    best_j = i;
-    for (size_t j = lo; j <= hi; ++j) {
-      const double excess = std::abs(run[j] - golden[i]) - band_i;
-      if (excess < best) best = excess, best_j = j;
+    const double r = run[w];
+    if (!(upper ? r <= limit : r >= limit)) {
+      const double g = best < n ? golden[best] : std::numeric_limits<double>::quiet_NaN();
+      record(static_cast<double>(a) * dt, w, w + 1, r, g, best < n ? Band(tol, resolution, g) : 0);
     }
-    if (!(best <= 0.0) && (!fail || std::abs(run[best_j] - golden[i]) > std::abs(fr - fg))) {
-      fail = true;
-      fr = run[best_j];
-      fg = golden[i];
-      fb = band_i;
+  }
+  // The golden in the run: each compared segment's extreme reached by the
+  // run's extreme in its neighbourhood.
+  size_t first_w = 0;
+  for (size_t i = 0; i < compared; ++i) {
+    const std::uint64_t from = rows.begin[i] >= shift ? rows.begin[i] - shift : 0;
+    const std::uint64_t to = rows.end[i] + shift;
+    while (first_w < windows && (first_w + 1) * fine <= from) ++first_w;
+    double reach = upper ? -std::numeric_limits<double>::infinity()
+                         : std::numeric_limits<double>::infinity();
+    for (size_t w = first_w; w < windows && w * fine < to; ++w) {
+      if (std::isnan(run[w])) {
+        reach = run[w];
+        break;
+      }
+      reach = upper ? std::max(reach, run[w]) : std::min(reach, run[w]);
     }
-    if (fail) {
-      consider(i, fr, fg, fb);
-      ++out->failed;
-      out->out_of_band[i] = 1;
+    const double g = golden[i];
+    const double band = Band(tol, resolution, g);
+    if (!(upper ? g <= reach + band : g >= reach - band)) {
+      record(static_cast<double>(rows.begin[i]) * dt, static_cast<size_t>(rows.begin[i] / fine),
+             static_cast<size_t>((rows.end[i] + fine - 1) / fine), reach, g, band);
+    }
+  }
+  // The golden in the run, place by place: inside a segment longer than a
+  // fine window, the run comes near the segment's extreme within ±2·shift
+  // of every fine window, to within the band and what MakeGolden allowed
+  // the segment (QuietLimit): each place saw that extreme within ±shift
+  // (MakeGolden), and a 5 ms golden would hold the run to it within ±shift
+  // of there. A golden whose segments were made coarser than its run
+  // allows fails here against that run: the file's segmenting is not
+  // trusted.
+  size_t seg = 0;
+  for (size_t w = 0; w < windows && n > 0; ++w) {
+    const std::uint64_t a = w * fine;
+    while (seg + 1 < n && rows.begin[seg + 1] <= a) ++seg;
+    if (seg >= compared || rows.end[seg] - rows.begin[seg] <= fine) continue;
+    const auto [first, last] = Neighbourhood(w, windows, fine, 2 * shift);
+    double reach = run[first];
+    for (size_t j = first + 1; j < last && !std::isnan(reach); ++j) {
+      reach = std::isnan(run[j]) ? run[j] : upper ? std::max(reach, run[j]) : std::min(reach, run[j]);
+    }
+    const double g = golden[seg];
+    const double lo = upper ? other_side[seg] : g, hi = upper ? g : other_side[seg];
+    const double band = Band(tol, resolution, g) + QuietLimit(tol, lo, hi) + resolution;
+    if (!(upper ? g <= reach + band : g >= reach - band)) {
+      record(static_cast<double>(a) * dt, w, w + 1, reach, g, band);
     }
   }
 }
@@ -389,10 +536,9 @@ std::uint64_t IntegerField(const nlohmann::json& object, const char* key, const 
   return v.get<std::uint64_t>();
 }
 
-std::string CsvHeader(const std::vector<GoldenSignal>& signals) {
-  std::string h = "t_s";
-  for (const GoldenSignal& s : signals) h += "," + s.name + "_min," + s.name + "_max";
-  return h;
+// The line opening a signal's block of segments.
+std::string BlockHeader(const GoldenSignal& s) {
+  return "# " + s.name + " (" + s.unit + "): t_s,min,max";
 }
 
 nlohmann::json MetricTolerancesJson(const nlohmann::json& metrics) {
@@ -477,39 +623,38 @@ std::optional<GoldenTolerance> MetricTolerance(const std::string& metric) {
 }
 
 Golden MakeGolden(const Trace& trace, const nlohmann::json& metrics, const GoldenMetadata& metadata,
-                  const nlohmann::json& tolerance_overrides, double window_s) {
+                  const nlohmann::json& tolerance_overrides) {
   CheckOverrideStructure(tolerance_overrides, metadata.case_name + ": ");
   FB_CHECK(metrics.is_object(), "golden metrics must be a JSON object");
   FB_CHECK(trace.HasColumn("t_s"), "golden of a trace without t_s");
   FB_CHECK(trace.num_rows() > 0, "golden of an empty trace");
   FB_CHECK(metadata.control_dt_s > 0.0, "control_dt_s = " << metadata.control_dt_s);
-  const double ticks = window_s / metadata.control_dt_s;
-  const double rounded = std::nearbyint(ticks);
-  FB_CHECK(rounded >= 1.0 && std::abs(ticks - rounded) < 1e-6,
-           "golden window " << window_s << " s is not a whole number of " << metadata.control_dt_s
-                            << " s ticks");
   Golden g;
   g.metadata = metadata;
   g.metadata.trace_rows = trace.num_rows();
-  g.window_s = window_s;
-  g.window_ticks = static_cast<std::uint64_t>(rounded);
-  const size_t t_col = trace.ColumnIndex("t_s");
-  for (size_t r = 0; r < trace.num_rows(); r += g.window_ticks) {
-    g.window_t_s.push_back(Requantize(trace.at(r, t_col), kTimeResolutionS));
-  }
+  const size_t fine = static_cast<size_t>(g.fine_ticks);
+  const size_t block = static_cast<size_t>(g.coarsest_ticks / g.fine_ticks);
   for (const std::string& name : SelectGoldenSignals(trace.columns())) {
     GoldenSignal s;
     s.name = name;
     s.unit = GoldenSignalUnit(name);
     s.tolerance = GoldenToleranceFor(name, tolerance_overrides);
     s.resolution = GoldenResolution(s.tolerance);
-    Envelope e = MakeEnvelope(trace, trace.ColumnIndex(name), g.window_ticks);
-    for (size_t i = 0; i < e.min.size(); ++i) {
-      FB_CHECK(std::isfinite(e.min[i]) && std::isfinite(e.max[i]),
-               "golden signal " << name << " is not finite at t = " << g.window_t_s[i]
+    const FineEnvelope e = MakeFineEnvelope(trace, trace.ColumnIndex(name), trace.num_rows(), fine);
+    for (size_t w = 0; w < e.min.size(); ++w) {
+      FB_CHECK(std::isfinite(e.min[w]) && std::isfinite(e.max[w]),
+               "golden signal " << name << " is not finite at t = "
+                                << static_cast<double>(w * fine) * metadata.control_dt_s
                                 << " s; a run that diverged cannot be blessed");
-      s.min.push_back(Requantize(e.min[i], s.resolution));
-      s.max.push_back(Requantize(e.max[i], s.resolution));
+    }
+    const std::uint64_t shift = ShiftRows(s.tolerance.shift_s, metadata.control_dt_s);
+    for (const Segment& seg : Segments(e, fine, block, shift, s.tolerance)) {
+      const std::uint64_t row = static_cast<std::uint64_t>(seg.first * fine);
+      s.start_row.push_back(row);
+      s.t_s.push_back(Requantize(static_cast<double>(row) * metadata.control_dt_s,
+                                 kTimeResolutionS));
+      s.min.push_back(Requantize(seg.lo, s.resolution));
+      s.max.push_back(Requantize(seg.hi, s.resolution));
     }
     g.signals.push_back(std::move(s));
   }
@@ -562,21 +707,24 @@ GoldenComparison CompareToGolden(const Golden& golden, const Trace& trace,
         "controller or bench setting; review the change and bless again");
     return finish();
   }
-  size_t windows = golden.window_t_s.size();
+  // Rows both runs cover: all of them, or up to the shorter one's last
+  // complete fine window.
+  const size_t fine = static_cast<size_t>(kGoldenFineTicks);
+  const double dt = golden.metadata.control_dt_s;
+  std::uint64_t covered = golden.metadata.trace_rows;
+  size_t windows = static_cast<size_t>((covered + fine - 1) / fine);
   if (only_length) {
     c.failures.clear();
     const std::uint64_t run_rows = run.trace_rows, golden_rows = golden.metadata.trace_rows;
-    const double dt = golden.metadata.control_dt_s;
-    windows = std::min<size_t>(windows, static_cast<size_t>(std::min(run_rows, golden_rows) /
-                                                             golden.window_ticks));
+    windows = static_cast<size_t>(std::min(run_rows, golden_rows) / fine);
+    covered = static_cast<std::uint64_t>(windows * fine);
     const std::string ends = "ends at t = " + TimeText(static_cast<double>(run_rows) * dt) +
                              " s (" + std::to_string(run_rows) + " rows), the golden's at t = " +
                              TimeText(static_cast<double>(golden_rows) * dt) + " s (" +
                              std::to_string(golden_rows) + " rows)";
     const std::string compared =
-        "; signals compared over the " + std::to_string(windows) +
-        " windows both cover completely (up to t = " +
-        TimeText(static_cast<double>(windows * golden.window_ticks) * dt) +
+        "; signals compared over what both cover completely (up to t = " +
+        TimeText(static_cast<double>(covered) * dt) +
         " s), metrics not compared (they are of the whole run)";
     if (run_rows < golden_rows) {
       fail("early stop: the run " + ends +
@@ -604,45 +752,48 @@ GoldenComparison CompareToGolden(const Golden& golden, const Trace& trace,
   // ones often follow from it), so the signals out of band are listed by
   // the time they first leave their band, earliest first (column order
   // between equal times).
-  std::vector<std::pair<size_t, std::string>> out_of_band;
+  std::vector<std::pair<double, std::string>> out_of_band;
   for (const GoldenSignal& s : golden.signals) {
     if (run_set.count(s.name) == 0) continue;
     const GoldenTolerance tol = GoldenToleranceFor(s.name, tolerance_overrides);
-    Envelope e = MakeEnvelope(trace, trace.ColumnIndex(s.name), golden.window_ticks);
-    FB_CHECK(e.min.size() == golden.window_t_s.size() || only_length,
-             "run has " << e.min.size() << " windows, golden " << golden.window_t_s.size());
-    FB_CHECK(e.min.size() >= windows, "run has " << e.min.size() << " windows, " << windows
-                                                 << " compared");
-    e.min.resize(windows);
-    e.max.resize(windows);
-    const std::vector<double> golden_min(s.min.begin(), s.min.begin() + windows);
-    const std::vector<double> golden_max(s.max.begin(), s.max.begin() + windows);
-    const size_t k = ShiftWindows(tol.shift_s, golden.window_s);
     // The rounding allowance is the bench's own resolution for this
     // tolerance, never the one written in the golden (a golden that claimed
     // a huge resolution would otherwise widen every band).
     const double resolution = GoldenResolution(tol);
+    const GoldenRows rows = RowsOf(s, golden.metadata.trace_rows);
+    size_t compared = 0;
+    while (compared < rows.end.size() && rows.end[compared] <= covered) ++compared;
+    const FineEnvelope e = MakeFineEnvelope(trace, trace.ColumnIndex(s.name),
+                                            static_cast<size_t>(std::min<std::uint64_t>(
+                                                covered, trace.num_rows())),
+                                            fine);
+    FB_CHECK(e.min.size() >= windows, "run has " << e.min.size() << " fine windows, " << windows
+                                                 << " compared");
+    const std::uint64_t shift = ShiftRows(tol.shift_s, dt);
     SeriesCheck lo, hi;
-    CheckSeries(e.min, golden_min, tol, resolution, k, &lo);
-    CheckSeries(e.max, golden_max, tol, resolution, k, &hi);
+    CheckSide(false, e.min, windows, fine, rows, s.min, s.max, compared, tol, resolution, shift, dt,
+              &lo);
+    CheckSide(true, e.max, windows, fine, rows, s.max, s.min, compared, tol, resolution, shift, dt,
+              &hi);
     if (lo.failed + hi.failed == 0) continue;
-    size_t first = 0;
+    double first = 0.0;
     if (lo.failed > 0 && hi.failed > 0) {
-      first = std::min(lo.first, hi.first);
+      first = std::min(lo.first_s, hi.first_s);
     } else {
-      first = lo.failed > 0 ? lo.first : hi.first;
+      first = lo.failed > 0 ? lo.first_s : hi.first_s;
     }
     const bool max_worse = hi.failed > 0 && (lo.failed == 0 || hi.worst_dev >= lo.worst_dev);
     const SeriesCheck& w = max_worse ? hi : lo;
     size_t out_windows = 0;
     for (size_t i = 0; i < windows; ++i) out_windows += lo.out_of_band[i] | hi.out_of_band[i];
     out_of_band.emplace_back(
-        first, s.name + ": leaves its band first at t = " + TimeText(golden.window_t_s[first]) +
+        first, s.name + ": leaves its band first at t = " + TimeText(first) +
                    " s; largest deviation " + Short(w.worst_dev) + " " + s.unit +
-                   " at t = " + TimeText(golden.window_t_s[w.worst]) + " s (window " +
-                   (max_worse ? "max" : "min") + ": run " + Short(w.worst_run) + ", golden " +
-                   Short(w.worst_golden) + ", band ±" + Short(w.worst_band) + "); out of band in " +
-                   std::to_string(out_windows) + " of " + std::to_string(windows) + " windows");
+                   " at t = " + TimeText(w.worst_s) + " s (" + (max_worse ? "max" : "min") +
+                   ": run " + Short(w.worst_run) + ", golden " + Short(w.worst_golden) +
+                   ", band ±" + Short(w.worst_band) + "); out of band in " +
+                   std::to_string(out_windows) + " of " + std::to_string(windows) +
+                   " windows of " + std::to_string(fine) + " ticks");
   }
   std::stable_sort(out_of_band.begin(), out_of_band.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -691,9 +842,9 @@ std::string GoldenToText(const Golden& g) {
   for (const char* key : kMetadataKeys) {
     out += Quote(key) + ": " + meta.at(key).dump() + ",\n";
   }
-  out += "\"window_s\": " + nlohmann::json(g.window_s).dump() + ",\n";
-  out += "\"window_ticks\": " + nlohmann::json(g.window_ticks).dump() + ",\n";
-  out += "\"windows\": " + std::to_string(g.window_t_s.size()) + ",\n";
+  out += "\"fine_ticks\": " + std::to_string(g.fine_ticks) + ",\n";
+  out += "\"coarsest_ticks\": " + std::to_string(g.coarsest_ticks) + ",\n";
+  out += "\"quiet_spread\": " + nlohmann::json(g.quiet_spread).dump() + ",\n";
   auto object_lines = [&out](const char* key, const nlohmann::json& object) {
     out += Quote(key) + ": {";
     bool first = true;
@@ -714,19 +865,20 @@ std::string GoldenToText(const Golden& g) {
            ", \"abs\": " + nlohmann::json(s.tolerance.abs).dump() +
            ", \"rel\": " + nlohmann::json(s.tolerance.rel).dump() +
            ", \"shift_s\": " + nlohmann::json(s.tolerance.shift_s).dump() +
-           ", \"resolution\": " + nlohmann::json(s.resolution).dump() + "}";
+           ", \"resolution\": " + nlohmann::json(s.resolution).dump() +
+           ", \"segments\": " + std::to_string(s.min.size()) + "}";
   }
   out += "\n]\n}\n";
-  out += CsvHeader(g.signals) + "\n";
-  for (size_t w = 0; w < g.window_t_s.size(); ++w) {
-    out += FormatValue(g.window_t_s[w], kTimeResolutionS);
-    for (const GoldenSignal& s : g.signals) {
+  for (const GoldenSignal& s : g.signals) {
+    out += BlockHeader(s) + "\n";
+    for (size_t i = 0; i < s.min.size(); ++i) {
+      out += FormatValue(s.t_s[i], kTimeResolutionS);
       out += ',';
-      out += FormatValue(s.min[w], s.resolution);
+      out += FormatValue(s.min[i], s.resolution);
       out += ',';
-      out += FormatValue(s.max[w], s.resolution);
+      out += FormatValue(s.max[i], s.resolution);
+      out += '\n';
     }
-    out += '\n';
   }
   return std::string(kFormatTag) + std::string(kChecksumKey) + Sha256Hex(out) + "\n" + out;
 }
@@ -747,9 +899,20 @@ std::optional<Golden> ParseGolden(const std::string& text, const std::string& so
     }
   }
   const std::string_view tag_line = lines.empty() ? std::string_view() : lines[0];
-  if (tag_line == kOldFormatTag) {
+  if (tag_line == kV1FormatTag) {
     return failed("line 1: format v1 (no checksum) is no longer read: re-bless it with "
                   "`faultbench bless`");
+  }
+  if (StartsWith(tag_line, kV2FormatTag)) {
+    // `<golden_dir>/<case>/<controller>.golden` names the run to bless.
+    const std::filesystem::path file(source);
+    const bool named = file.extension() == ".golden" && file.has_parent_path();
+    const std::string case_name = named ? file.parent_path().filename().string() : "<case>";
+    const std::string controller = named ? file.stem().string() : "<controller>";
+    return failed("line 1: format v2 (25 ms windows of every signal) is no longer read; this "
+                  "faultbench reads format v3 (adaptive segments of the judged signals): "
+                  "re-bless it with `faultbench bless --case " + case_name + " --controller " +
+                  controller + "`");
   }
   if (!StartsWith(tag_line, kFormatTag)) {
     return failed("line 1: expected '" + std::string(kFormatTag) + kChecksumKey.data() +
@@ -788,7 +951,7 @@ std::optional<Golden> ParseGolden(const std::string& text, const std::string& so
   // Rows the file can hold: a header count above this is corrupt, and is
   // rejected before anything is allocated for it.
   const std::uint64_t max_rows = lines.size();
-  std::uint64_t windows = 0;
+  std::vector<std::uint64_t> segments;  // per signal, as the header says
   try {
     const nlohmann::json h = nlohmann::json::parse(json_text);
     GoldenMetadata& m = g.metadata;
@@ -806,25 +969,20 @@ std::optional<Golden> ParseGolden(const std::string& text, const std::string& so
     m.physics_substeps = static_cast<int>(IntegerField(h, "physics_substeps", where, 1, 1000000));
     m.case_sha256 = StringField(h, "case_sha256", where);
     m.controller_params_sha256 = StringField(h, "controller_params_sha256", where);
-    g.window_ticks = IntegerField(h, "window_ticks", where, 1, max_rows * 1000000);
-    // At most one row per window and one window per line of the file.
-    m.trace_rows = IntegerField(h, "trace_rows", where, 1, max_rows * g.window_ticks);
-    windows = IntegerField(h, "windows", where, 1, max_rows);
-    g.window_s = FiniteField(h, "window_s", where);
-    const std::uint64_t expected_windows =
-        m.trace_rows / g.window_ticks + (m.trace_rows % g.window_ticks != 0 ? 1 : 0);
-    if (windows != expected_windows) {
-      return failed("header: windows = " + std::to_string(windows) +
-                    ", window_ticks = " + std::to_string(g.window_ticks) + " and trace_rows = " +
-                    std::to_string(m.trace_rows) + " do not agree (unparsable)");
+    g.fine_ticks = IntegerField(h, "fine_ticks", where, 1, 1000000);
+    g.coarsest_ticks = IntegerField(h, "coarsest_ticks", where, 1, 1000000000);
+    g.quiet_spread = FiniteField(h, "quiet_spread", where);
+    if (g.fine_ticks != kGoldenFineTicks || g.coarsest_ticks != kGoldenCoarsestTicks ||
+        g.quiet_spread != kGoldenQuietSpread) {
+      return failed("header: fine_ticks " + std::to_string(g.fine_ticks) + ", coarsest_ticks " +
+                    std::to_string(g.coarsest_ticks) + ", quiet_spread " + Short(g.quiet_spread) +
+                    ": this faultbench segments with " + std::to_string(kGoldenFineTicks) + ", " +
+                    std::to_string(kGoldenCoarsestTicks) + " and " + Short(kGoldenQuietSpread) +
+                    "; re-bless");
     }
-    const double window_from_ticks = static_cast<double>(g.window_ticks) * m.control_dt_s;
-    if (!(std::abs(g.window_s - window_from_ticks) <= 1e-9 * window_from_ticks)) {
-      return failed("header: window_s = " + Short(g.window_s) + " is not window_ticks " +
-                    std::to_string(g.window_ticks) + " x control_dt_s " + Short(m.control_dt_s) +
-                    " (unparsable)");
-    }
-    g.window_t_s.reserve(windows);
+    // Every signal covers every row in segments of at most coarsest_ticks,
+    // one per line of the file.
+    m.trace_rows = IntegerField(h, "trace_rows", where, 1, max_rows * g.coarsest_ticks);
     g.metrics = Field(h, "metrics", where);
     g.metric_tolerances = Field(h, "metric_tolerances", where);
     if (!g.metrics.is_object() || !g.metric_tolerances.is_object()) {
@@ -857,8 +1015,7 @@ std::optional<Golden> ParseGolden(const std::string& text, const std::string& so
       s.tolerance.rel = FiniteField(js, "rel", at);
       s.tolerance.shift_s = FiniteField(js, "shift_s", at);
       s.resolution = FiniteField(js, "resolution", at);
-      s.min.reserve(windows);
-      s.max.reserve(windows);
+      segments.push_back(IntegerField(js, "segments", at, 1, max_rows));
       g.signals.push_back(std::move(s));
     }
   } catch (const HeaderError& e) {
@@ -868,64 +1025,93 @@ std::optional<Golden> ParseGolden(const std::string& text, const std::string& so
                   " (unparsable)");
   }
 
-  // CSV header.
-  const size_t header_line = close + 1;
-  if (header_line >= lines.size()) return failed("no CSV header after the JSON: truncated");
-  const std::string expected = CsvHeader(g.signals);
-  if (lines[header_line] != expected) {
-    const std::vector<std::string_view> got = SplitFields(lines[header_line]);
-    const std::vector<std::string_view> want = SplitFields(expected);
-    size_t i = 0;
-    while (i < got.size() && i < want.size() && got[i] == want[i]) ++i;
-    return failed("line " + std::to_string(header_line + 1) + ": CSV column " +
-                  std::to_string(i + 1) + " is '" +
-                  Clip(i < got.size() ? got[i] : std::string_view("(none)")) + "', the signal " +
-                  "list says '" + Clip(i < want.size() ? want[i] : std::string_view("(none)")) +
-                  "' (unparsable)");
-  }
-  const std::vector<std::string_view> columns = SplitFields(expected);
-
-  // Rows.
-  const size_t first_row = header_line + 1;
-  const size_t rows = lines.size() - first_row;
-  for (size_t w = 0; w < rows; ++w) {
-    const size_t line_no = first_row + w + 1;
-    const bool last = w + 1 == rows;
-    if (w >= windows) {
-      return failed("line " + std::to_string(line_no) + ": more rows than the header's " +
-                    std::to_string(windows) + " windows (unparsable)");
+  // One block per signal: its header line, then its segments.
+  const double dt = g.metadata.control_dt_s;
+  const std::uint64_t trace_rows = g.metadata.trace_rows;
+  size_t at = close + 1;
+  for (size_t k = 0; k < g.signals.size(); ++k) {
+    GoldenSignal& s = g.signals[k];
+    const std::string expected = BlockHeader(s);
+    if (at >= lines.size()) {
+      return failed("no block for signal " + s.name + " ('" + Clip(expected) + "'): truncated");
     }
-    const std::vector<std::string_view> fields = SplitFields(lines[first_row + w]);
-    if (fields.size() < columns.size() && last) {
-      return failed("line " + std::to_string(line_no) + ": short last row (" +
-                    std::to_string(fields.size()) + " of " + std::to_string(columns.size()) +
-                    " fields): truncated");
+    if (lines[at] != expected) {
+      return failed("line " + std::to_string(at + 1) + " is '" + Clip(lines[at]) +
+                    "', the signal list says '" + Clip(expected) + "' (unparsable)");
     }
-    if (fields.size() != columns.size()) {
-      return failed("line " + std::to_string(line_no) + ": " + std::to_string(fields.size()) +
-                    " fields, expected " + std::to_string(columns.size()) + " (unparsable)");
-    }
-    if (last && !complete) {
-      return failed("line " + std::to_string(line_no) + ": last row has no end of line: truncated");
-    }
-    for (size_t f = 0; f < fields.size(); ++f) {
-      double v = 0.0;
-      if (!ParseDouble(fields[f], &v)) {
-        return failed("line " + std::to_string(line_no) + ", column " + std::to_string(f + 1) +
-                      " (" + std::string(columns[f]) + "): bad number '" + Clip(fields[f]) +
-                      "' (unparsable)");
+    ++at;
+    const std::uint64_t n = segments[k];
+    s.start_row.reserve(n);
+    s.t_s.reserve(n);
+    s.min.reserve(n);
+    s.max.reserve(n);
+    for (std::uint64_t i = 0; i < n; ++i, ++at) {
+      const std::string line_no = "line " + std::to_string(at + 1);
+      if (at >= lines.size() || StartsWith(lines[at], "# ")) {
+        return failed(s.name + ": " + std::to_string(i) + " of its " + std::to_string(n) +
+                      " segments: truncated");
       }
-      if (f == 0) {
-        g.window_t_s.push_back(v);
-      } else {
-        GoldenSignal& s = g.signals[(f - 1) / 2];
-        ((f - 1) % 2 == 0 ? s.min : s.max).push_back(v);
+      const std::vector<std::string_view> fields = SplitFields(lines[at]);
+      const bool last = at + 1 == lines.size();
+      if (fields.size() < 3 && last) {
+        return failed(line_no + ": short last row (" + std::to_string(fields.size()) +
+                      " of 3 fields): truncated");
       }
+      if (fields.size() != 3) {
+        return failed(line_no + ": " + std::to_string(fields.size()) +
+                      " fields, expected 3 (t_s,min,max of " + s.name + ") (unparsable)");
+      }
+      if (last && !complete) return failed(line_no + ": last row has no end of line: truncated");
+      double v[3];
+      static constexpr const char* kField[] = {"t_s", "min", "max"};
+      for (size_t f = 0; f < 3; ++f) {
+        if (!ParseDouble(fields[f], &v[f])) {
+          return failed(line_no + ", column " + std::to_string(f + 1) + " (" + s.name + " " +
+                        kField[f] + "): bad number '" + Clip(fields[f]) + "' (unparsable)");
+        }
+      }
+      // The start: a row on the fine grid, after the previous start, at
+      // most coarsest_ticks from it, inside the trace.
+      const double row_f = std::nearbyint(v[0] / dt);
+      const std::uint64_t previous = i == 0 ? 0 : s.start_row.back();
+      const std::uint64_t row = row_f >= 0.0 && row_f < 1e15 ? static_cast<std::uint64_t>(row_f) : 0;
+      const bool on_grid = row_f >= 0.0 && row_f < 1e15 &&
+                           FormatValue(static_cast<double>(row) * dt, kTimeResolutionS) ==
+                               fields[0] &&
+                           row % g.fine_ticks == 0;
+      const bool placed = i == 0 ? row == 0
+                                 : row > previous && row - previous <= g.coarsest_ticks;
+      if (!on_grid || !placed || row >= trace_rows) {
+        return failed(line_no + ", column 1 (" + s.name + " t_s): segment start " +
+                      Clip(fields[0]) + " s is not " +
+                      (!on_grid ? "on the grid of " + std::to_string(g.fine_ticks) + " ticks"
+                       : i == 0 ? std::string("0 (the first segment starts the run)")
+                       : row >= trace_rows ? "inside the run's " + std::to_string(trace_rows) +
+                                                 " rows"
+                                           : "after the previous start and at most " +
+                                                 std::to_string(g.coarsest_ticks) +
+                                                 " ticks from it") +
+                      " (unparsable)");
+      }
+      if (!(v[1] <= v[2])) {
+        return failed(line_no + ": " + s.name + " min " + Clip(fields[1]) + " is above max " +
+                      Clip(fields[2]) + " (unparsable)");
+      }
+      s.start_row.push_back(row);
+      s.t_s.push_back(v[0]);
+      s.min.push_back(v[1]);
+      s.max.push_back(v[2]);
+    }
+    if (trace_rows - s.start_row.back() > g.coarsest_ticks) {
+      return failed(s.name + ": the last segment, from t = " + TimeText(s.t_s.back()) +
+                    " s to the end of the run's " + std::to_string(trace_rows) +
+                    " rows, is longer than " + std::to_string(g.coarsest_ticks) +
+                    " ticks (unparsable)");
     }
   }
-  if (rows < windows) {
-    return failed(std::to_string(rows) + " of the header's " + std::to_string(windows) +
-                  " window rows: truncated");
+  if (at < lines.size()) {
+    return failed("line " + std::to_string(at + 1) +
+                  ": more rows than the signal list's segments (unparsable)");
   }
   return g;
 }
@@ -935,7 +1121,7 @@ void WriteGolden(const std::filesystem::path& path, const Golden& golden) {
   if (text.size() > kGoldenMaxBytes) {
     throw InputError(path.string() + ": golden would be " + std::to_string(text.size()) +
                      " bytes, over the " + std::to_string(kGoldenMaxBytes) +
-                     "-byte limit; use a longer window or fewer signals");
+                     "-byte limit; use fewer signals");
   }
   std::error_code ec;
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
@@ -962,7 +1148,8 @@ std::optional<Golden> ReadGolden(const std::filesystem::path& path, std::string*
   if (ec) return failed(path.string() + ": cannot read golden file: " + ec.message());
   if (size > kGoldenMaxBytes) {
     return failed(path.string() + ": golden file is " + std::to_string(size) + " bytes, over the " +
-                  std::to_string(kGoldenMaxBytes) + "-byte (1 MiB) limit");
+                  std::to_string(kGoldenMaxBytes) + "-byte (" +
+                  std::to_string(kGoldenMaxBytes >> 20) + " MiB) limit");
   }
   std::ifstream in(path, std::ios::binary);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -984,9 +1171,11 @@ std::string DescribeBlessChange(const std::optional<Golden>& before, const Golde
   const GoldenMetadata& m = after.metadata;
   std::string out = "bless " + m.case_name + " x " + m.controller + ": ";
   if (!before) {
-    out += "new golden (" + std::to_string(after.window_t_s.size()) + " windows of " +
-           FormatNumber(after.window_s) + " s, " + std::to_string(after.signals.size()) +
-           " signals), made with " + Provenance(m) + "\n  metrics:\n";
+    size_t segments = 0;
+    for (const GoldenSignal& s : after.signals) segments += s.min.size();
+    out += "new golden (" + std::to_string(after.signals.size()) + " signals in " +
+           std::to_string(segments) + " segments), made with " + Provenance(m) +
+           "\n  metrics:\n";
     for (const auto& [name, value] : after.metrics.items()) {
       out += "    " + name + ": " + value.dump() + "\n";
     }
@@ -1026,36 +1215,44 @@ std::string DescribeBlessChange(const std::optional<Golden>& before, const Golde
   for (const GoldenSignal& s : before->signals) {
     if (new_names.count(s.name) == 0) out += "  signal removed: " + s.name + "\n";
   }
-  if (before->window_t_s.size() != after.window_t_s.size() ||
-      before->window_ticks != after.window_ticks) {
-    out += "  envelopes: window grid changed (" + std::to_string(before->window_t_s.size()) +
-           " -> " + std::to_string(after.window_t_s.size()) + " windows), not compared\n";
-    return out;
-  }
+  // Envelopes: segments with the same rows in both are compared; the
+  // others were cut anew (the signal moved enough to change its grid).
   bool any = false;
+  size_t recut = 0, total = 0;
   for (const GoldenSignal& a : after.signals) {
     const auto it = std::find_if(before->signals.begin(), before->signals.end(),
                                  [&](const GoldenSignal& b) { return b.name == a.name; });
     if (it == before->signals.end()) continue;
-    double worst = -1.0, worst_b = 0.0, worst_a = 0.0, worst_band = 0.0;
-    size_t worst_w = 0;
-    for (size_t w = 0; w < a.min.size(); ++w) {
+    const GoldenRows ra = RowsOf(a, m.trace_rows), rb = RowsOf(*it, before->metadata.trace_rows);
+    double worst = -1.0, worst_b = 0.0, worst_a = 0.0, worst_band = 0.0, worst_t = 0.0;
+    size_t j = 0;
+    for (size_t i = 0; i < a.min.size(); ++i) {
+      ++total;
+      while (j < rb.begin.size() && rb.begin[j] < ra.begin[i]) ++j;
+      if (j >= rb.begin.size() || rb.begin[j] != ra.begin[i] || rb.end[j] != ra.end[i]) {
+        ++recut;
+        continue;
+      }
       for (const auto& [bv, av] :
-           {std::pair{it->min[w], a.min[w]}, std::pair{it->max[w], a.max[w]}}) {
+           {std::pair{it->min[j], a.min[i]}, std::pair{it->max[j], a.max[i]}}) {
         const double band = Band(a.tolerance, a.resolution, bv);
         const double d = std::abs(av - bv);
         if (d > band && d > worst)
-          worst = d, worst_b = bv, worst_a = av, worst_band = band, worst_w = w;
+          worst = d, worst_b = bv, worst_a = av, worst_band = band, worst_t = a.t_s[i];
       }
     }
     if (worst >= 0.0) {
       any = true;
       out += "  " + a.name + ": largest change " + Short(worst) + " " + a.unit +
-             " at t = " + TimeText(after.window_t_s[worst_w]) + " s (before " + Short(worst_b) +
+             " at t = " + TimeText(worst_t) + " s (before " + Short(worst_b) +
              ", after " + Short(worst_a) + ", band ±" + Short(worst_band) + ")\n";
     }
   }
-  if (!any) out += "  envelopes: every signal within its band of the old golden\n";
+  if (recut > 0) {
+    out += "  segments: " + std::to_string(recut) + " of " + std::to_string(total) +
+           " cut anew (their envelopes are not compared here)\n";
+  }
+  if (!any) out += "  envelopes: every signal within its band of the old golden where its segments are the same\n";
   return out;
 }
 

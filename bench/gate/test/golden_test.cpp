@@ -1,6 +1,6 @@
-// Golden traces: envelope format, reading and writing, comparison with
-// tolerances, and the bless summary. Synthetic 40 s traces at 1 kHz with a
-// one-tick impact spike stand in for a run.
+// Golden traces: adaptive envelope format (v3), reading and writing,
+// comparison with tolerances, and the bless summary. Synthetic 40 s traces
+// at 1 kHz with a one-tick impact spike stand in for a run.
 #include "faultbench/gate/golden.h"
 
 #include <gmock/gmock.h>
@@ -28,7 +28,7 @@ using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 constexpr size_t kRows = 40000;      // 40 s at 1 kHz
-constexpr size_t kSpikeRow = 15620;  // t = 15.62 s, inside window [15.600, 15.625)
+constexpr size_t kSpikeRow = 15620;  // t = 15.62 s, fine window [15.620, 15.625)
 constexpr double kSpikeN = 30.0;
 
 struct TraceOptions {
@@ -41,6 +41,9 @@ struct TraceOptions {
   double plate_offset_from_s = 1e9;
   // From this time on, tcp_z is 10 mm lower (out of its ±1 mm band).
   double tcp_offset_from_s = 1e9;
+  // f_plate_peak plus `bump_n` on rows [bump_row, bump_row + bump_ticks).
+  size_t bump_row = 0, bump_ticks = 0;
+  double bump_n = 0.0;
 };
 
 // Contact force: 0 before 5 s, then 15 N with a slow ripple, and one tick at
@@ -54,7 +57,7 @@ Trace MakeTrace(const TraceOptions& o = {}) {
   std::vector<std::string> columns = {
       "t_s", "phase", "q1", "f_plate_peak", "f_ext_z", "tcp_z", "ctl_e_total_j", "m_tool_x"};
   if (o.with_e_kin) columns.push_back("e_kin_j");
-  if (o.extra_column) columns.push_back("p_ctrl_w");
+  if (o.extra_column) columns.push_back("w_ctrl_j");
   Trace trace(columns);
   const size_t spike = static_cast<size_t>(static_cast<long>(kSpikeRow) + o.spike_shift_ticks);
   for (size_t r = 0; r < o.rows; ++r) {
@@ -66,7 +69,8 @@ Trace MakeTrace(const TraceOptions& o = {}) {
     row[i++] = t < 5.0 ? 1.0 : 2.0;
     row[i++] = 0.1 * t;
     row[i++] = o.plate_scale * (r == spike ? kSpikeN : PlateForce(r)) +
-               (t >= o.plate_offset_from_s ? 5.0 : 0.0);
+               (t >= o.plate_offset_from_s ? 5.0 : 0.0) +
+               (r >= o.bump_row && r < o.bump_row + o.bump_ticks ? o.bump_n : 0.0);
     row[i++] = t < 5.0 ? 0.0 : 15.0 * (1.0 - std::exp(-(t - 5.0) / 0.1));
     row[i++] = 0.3 - 0.01 * t / 40.0 + 0.0005 * std::sin(t) -
                (t >= o.tcp_offset_from_s ? 0.01 : 0.0);
@@ -139,14 +143,14 @@ void WriteText(const fs::path& p, const std::string& text) {
   out << text;
 }
 
-// `text` with line 1 replaced by the v2 tag and the SHA-256 of the rest,
+// `text` with line 1 replaced by the v3 tag and the SHA-256 of the rest,
 // computed here from the format's definition: what someone who edits a
 // golden and recomputes its checksum would write. The parser must still
 // reject every malformed content behind a valid checksum.
 std::string Reseal(const std::string& text) {
   const size_t nl = text.find('\n');
   const std::string body = nl == std::string::npos ? std::string() : text.substr(nl + 1);
-  return "# faultbench golden v2 sha256:" + Sha256Hex(body) + "\n" + body;
+  return "# faultbench golden v3 sha256:" + Sha256Hex(body) + "\n" + body;
 }
 
 // True if `s` can be stored in a JSON summary (valid UTF-8).
@@ -183,20 +187,12 @@ std::string Joined(const GoldenComparison& c) {
 }
 
 // A 40-signal trace with noisy values on every signal: the size bound's
-// worst realistic case (the default selection of a real run is 39-48).
+// worst case (the selection of a real run is 16-19 signals, mostly quiet).
 Trace FortySignalTrace() {
-  std::vector<std::string> columns = {"t_s"};
-  for (const char* body : {"ext", "tool"}) {
-    for (const char* axis : {"_x", "_y", "_z"}) columns.push_back(std::string("f_") + body + axis);
-  }
-  for (const char* body : {"bench", "plate", "head", "recess", "human"}) {
-    for (const char* axis : {"_x", "_y", "_z", "_peak"}) {
-      columns.push_back(std::string("f_") + body + axis);
-    }
-  }
-  for (const char* c : {"m_ext_x", "m_ext_y", "m_ext_z", "tcp_x", "tcp_y", "tcp_z", "e_kin_j",
-                        "p_ctrl_w", "w_ctrl_j", "screw_rise_m", "ctl_e_total_j", "ctl_u_spring_j",
-                        "ctl_p_task_w", "ctl_power_scaling"}) {
+  std::vector<std::string> columns = {"t_s", "f_ext_x", "f_ext_y", "f_ext_z"};
+  for (int body = 0; body < 28; ++body) columns.push_back("f_body" + std::to_string(body) + "_peak");
+  for (const char* c : {"tcp_x", "tcp_y", "tcp_z", "e_kin_j", "w_ctrl_j", "screw_rise_m",
+                        "ctl_u_spring_j", "ctl_e_tank_j", "ctl_tank_flow_w"}) {
     columns.push_back(c);
   }
   Trace trace(columns);
@@ -241,13 +237,19 @@ TEST(GoldenSignals, DefaultSelectionAndFamilies) {
                                             "ctl_power_scaling",
                                             "ctl_tank_draw_switch",
                                             "ctl_torque_rate_saturated",
+                                            "ctl_u_spring_j",
+                                            "ctl_t_kinetic_j",
+                                            "ctl_tank_flow_w",
+                                            "f_human_x",
+                                            "f_human_peak",
+                                            "f_peak",
                                             "screw_rise_m",
                                             "screw_free"};
-  EXPECT_EQ(
-      SelectGoldenSignals(columns),
-      (std::vector<std::string>{"tcp_x", "f_ext_z", "m_ext_x", "f_tool_z", "f_plate_peak",
-                                "e_kin_j", "p_ctrl_w", "w_ctrl_j", "ctl_e_tank_j", "ctl_p_task_w",
-                                "ctl_f_error_n", "ctl_power_scaling", "screw_rise_m"}));
+  // What a check, metric or promise reads, and f_ext (golden.h); not the
+  // force components, the true wrench, the moments or the other telemetry.
+  EXPECT_EQ(SelectGoldenSignals(columns),
+            (std::vector<std::string>{"tcp_x", "f_ext_z", "f_plate_peak", "e_kin_j", "w_ctrl_j", "ctl_e_tank_j", "ctl_u_spring_j",
+                                      "ctl_tank_flow_w", "f_human_peak", "screw_rise_m"}));
   auto expect = [](const std::string& s, double abs, double rel, const char* unit) {
     const GoldenTolerance t = DefaultGoldenTolerance(s);
     EXPECT_DOUBLE_EQ(t.abs, abs) << s;
@@ -256,15 +258,17 @@ TEST(GoldenSignals, DefaultSelectionAndFamilies) {
     EXPECT_EQ(GoldenSignalUnit(s), unit) << s;
   };
   expect("f_plate_peak", 1.0, 0.05, "N");
-  expect("ctl_f_error_n", 1.0, 0.05, "N");
-  expect("m_ext_x", 0.1, 0.05, "N·m");
+  expect("f_ext_x", 1.0, 0.05, "N");
   expect("tcp_z", 0.001, 0.0, "m");
   expect("screw_rise_m", 0.0002, 0.0, "m");
   expect("e_kin_j", 0.01, 0.05, "J");
   expect("ctl_e_tank_j", 0.01, 0.05, "J");
-  expect("p_ctrl_w", 0.05, 0.05, "W");
-  expect("ctl_power_scaling", 0.02, 0.0, "1");
-  EXPECT_THROW(DefaultGoldenTolerance("q1"), InternalError);
+  expect("ctl_u_spring_j", 0.01, 0.05, "J");
+  expect("ctl_tank_flow_w", 0.05, 0.05, "W");
+  for (const char* dropped : {"q1", "p_ctrl_w", "m_ext_x", "f_tool_z", "f_plate_x", "ctl_f_error_n",
+                              "ctl_power_scaling", "ctl_p_task_w"}) {
+    EXPECT_THROW(DefaultGoldenTolerance(dropped), InternalError) << dropped;
+  }
   EXPECT_DOUBLE_EQ(GoldenResolution({1.0, 0.05, 0.02}), 0.01);
   EXPECT_DOUBLE_EQ(GoldenResolution({0.05, 0.05, 0.02}), 1e-4);
   EXPECT_DOUBLE_EQ(GoldenResolution({0.0, 0.05, 0.02}), 0.0);
@@ -278,8 +282,22 @@ TEST(GoldenFile, RoundTripPassesAndIsDeterministic) {
   const Trace trace = MakeTrace();
   const Golden made = MakeGolden(trace, Metrics(), Meta(), kNoOverrides);
   EXPECT_EQ(made.metadata.trace_rows, kRows);
-  EXPECT_EQ(made.window_ticks, 25u);
-  EXPECT_EQ(made.window_t_s.size(), 1600u);
+  EXPECT_EQ(made.fine_ticks, 5u);
+  EXPECT_EQ(made.coarsest_ticks, 1280u);
+  ASSERT_EQ(made.signals.size(), 4u);  // f_plate_peak, f_ext_z, tcp_z, e_kin_j
+  for (const GoldenSignal& s : made.signals) {
+    // Segments tile the run: from row 0, increasing, on the 5 ms grid, at
+    // most 1.28 s each.
+    ASSERT_FALSE(s.start_row.empty());
+    EXPECT_EQ(s.start_row.front(), 0u);
+    for (size_t i = 0; i < s.start_row.size(); ++i) {
+      const std::uint64_t end = i + 1 < s.start_row.size() ? s.start_row[i + 1] : kRows;
+      EXPECT_GT(end, s.start_row[i]);
+      EXPECT_LE(end - s.start_row[i], 1280u);
+      EXPECT_EQ(s.start_row[i] % 5, 0u);
+      EXPECT_DOUBLE_EQ(s.t_s[i], s.start_row[i] * 1e-3);
+    }
+  }
   const fs::path path = GoldenPath(dir, "contact_loss", "energy_aware_impedance");
   EXPECT_EQ(path, dir / "contact_loss" / "energy_aware_impedance.golden");
   EXPECT_EQ(UnapprovedPath(dir, "contact_loss", "energy_aware_impedance"),
@@ -321,25 +339,29 @@ TEST(GoldenFile, RoundTripPassesAndIsDeterministic) {
   EXPECT_EQ(c.Summary(), "");
   EXPECT_EQ(c.ToJson()["pass"], true);
 
-  // Layout: tag, JSON header, CSV header, one row per window.
+  // Layout: tag, JSON header, one block per signal, one row per segment.
   std::istringstream lines(first);
   std::string line;
   std::getline(lines, line);
-  EXPECT_EQ(line, "# faultbench golden v2 sha256:" + Sha256Hex(first.substr(first.find('\n') + 1)));
+  EXPECT_EQ(line, "# faultbench golden v3 sha256:" + Sha256Hex(first.substr(first.find('\n') + 1)));
   std::getline(lines, line);
   EXPECT_EQ(line, "{");
   std::getline(lines, line);
   EXPECT_EQ(line, "\"case_name\": \"contact_loss\",");
-  EXPECT_THAT(first, HasSubstr("\nt_s,f_plate_peak_min,f_plate_peak_max,f_ext_z_min,"));
+  EXPECT_THAT(first, HasSubstr("\n}\n# f_plate_peak (N): t_s,min,max\n0,0,0\n"));
+  EXPECT_THAT(first, HasSubstr("\n# f_ext_z (N): t_s,min,max\n"));
+  EXPECT_THAT(first, HasSubstr("\n\"fine_ticks\": 5,\n\"coarsest_ticks\": 1280,\n\"quiet_spread\": 0.5,\n"));
   EXPECT_THAT(first, HasSubstr("\n\"git_commit\": \"f171219affa8\",\n"));
   EXPECT_THAT(first, HasSubstr("\n \"impact_force_contact_loss_n\": 27.0,\n"));
   EXPECT_THAT(first, HasSubstr("\n {\"name\": \"f_plate_peak\", \"unit\": \"N\", \"abs\": 1.0, "
-                               "\"rel\": 0.05, \"shift_s\": 0.02, \"resolution\": 0.01}"));
+                               "\"rel\": 0.05, \"shift_s\": 0.02, \"resolution\": 0.01, "
+                               "\"segments\": " +
+                               std::to_string(Signal(made, "f_plate_peak").min.size()) + "}"));
   EXPECT_THAT(first, HasSubstr("\n \"screw_free\": \"exact\""));
-  EXPECT_THAT(first, HasSubstr("\n15.6,"));  // the spike's window row
+  EXPECT_THAT(first, HasSubstr("\n15.62,"));  // the spike's 5 ms segment
 }
 
-TEST(GoldenFile, FortySignalsFortySecondsStayUnderOneMebibyte) {
+TEST(GoldenFile, FortySignalsOfNoiseFortySecondsStayUnderTheLimit) {
   const ScratchDir scratch("size");
   const fs::path& dir = scratch.path();
   const Trace trace = FortySignalTrace();
@@ -349,9 +371,11 @@ TEST(GoldenFile, FortySignalsFortySecondsStayUnderOneMebibyte) {
   WriteGolden(path, g);
   const std::uintmax_t size = fs::file_size(path);
   EXPECT_LT(size, kGoldenMaxBytes);
-  // Every value noisy and non-zero: a real run (many zero contact forces) is
-  // smaller. Record the size so a format change that bloats it shows.
-  EXPECT_LT(size, 900u * 1024u) << size;
+  // Every value noise far over its band: no segment can be coarser than
+  // 5 ms, the worst case of the format (v2's 25 ms windows: 790 kB). A real
+  // run (15-18 signals, mostly quiet) is 9-112 kB. Record the size so a
+  // format change that bloats it shows.
+  EXPECT_LT(size, 3100u * 1000u) << size;
   std::string error;
   const std::optional<Golden> read = ReadGolden(path, &error);
   ASSERT_TRUE(read.has_value()) << error;
@@ -360,24 +384,98 @@ TEST(GoldenFile, FortySignalsFortySecondsStayUnderOneMebibyte) {
 
 // ------------------------------------------------------------- envelope
 
-TEST(GoldenEnvelope, OneTickSpikeSurvivesInItsWindowMax) {
+// Index of the segment of `s` that holds trace row `row`.
+size_t SegmentOf(const GoldenSignal& s, size_t row) {
+  size_t i = 0;
+  while (i + 1 < s.start_row.size() && s.start_row[i + 1] <= row) ++i;
+  return i;
+}
+
+TEST(GoldenEnvelope, OneTickSpikeSurvivesInItsFineSegment) {
   const Golden g = MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides);
   const GoldenSignal& s = Signal(g, "f_plate_peak");
-  const size_t w = kSpikeRow / g.window_ticks;
-  ASSERT_EQ(w, 624u);
-  EXPECT_DOUBLE_EQ(g.window_t_s[w], 15.6);
-  EXPECT_EQ(s.max[w], kSpikeN);
-  EXPECT_LT(s.min[w], 16.0);
-  EXPECT_LT(s.max[w - 1], 16.0);
-  EXPECT_LT(s.max[w + 1], 16.0);
-  // Oracle: the envelope brackets every sample of its window.
+  const size_t i = SegmentOf(s, kSpikeRow);
+  // Where the signal changes fast the segment is 5 ms: the spike's.
+  EXPECT_EQ(s.start_row[i], kSpikeRow);
+  EXPECT_EQ(s.start_row[i + 1], kSpikeRow + 5);
+  EXPECT_DOUBLE_EQ(s.t_s[i], 15.62);
+  EXPECT_EQ(s.max[i], kSpikeN);
+  EXPECT_LT(s.min[i], 16.0);
+  EXPECT_LT(s.max[i - 1], 16.0);
+  EXPECT_LT(s.max[i + 1], 16.0);
+  // Where it holds still it is coarse: 0 N for the first 3.84 s is three
+  // whole 1.28 s blocks, and the signal has far fewer rows than 5 ms windows.
+  EXPECT_EQ(s.start_row[1], 1280u);
+  EXPECT_EQ(s.start_row[2], 2560u);
+  EXPECT_EQ(s.start_row[3], 3840u);
+  EXPECT_LT(s.min.size(), 400u) << s.min.size();
+  // Oracle: the envelope brackets every sample of its segment, for every
+  // signal, and each segment's extremes are samples of it.
   const Trace trace = MakeTrace();
-  const size_t col = trace.ColumnIndex("tcp_z");
-  const GoldenSignal& z = Signal(g, "tcp_z");
-  for (size_t r = 0; r < kRows; ++r) {
-    const size_t win = r / g.window_ticks;
-    ASSERT_LE(z.min[win] - 5e-6, trace.at(r, col));
-    ASSERT_GE(z.max[win] + 5e-6, trace.at(r, col));
+  for (const GoldenSignal& sig : g.signals) {
+    const size_t col = trace.ColumnIndex(sig.name);
+    const double rounding = sig.resolution / 2 + 1e-12;
+    for (size_t k = 0; k < sig.min.size(); ++k) {
+      const size_t end = k + 1 < sig.min.size() ? sig.start_row[k + 1] : kRows;
+      double lo = trace.at(sig.start_row[k], col), hi = lo;
+      for (size_t r = sig.start_row[k]; r < end; ++r) {
+        lo = std::min(lo, trace.at(r, col));
+        hi = std::max(hi, trace.at(r, col));
+      }
+      ASSERT_NEAR(sig.min[k], lo, rounding) << sig.name << " segment " << k;
+      ASSERT_NEAR(sig.max[k], hi, rounding) << sig.name << " segment " << k;
+    }
+  }
+}
+
+// The segmenting rule, recomputed here from its definition (golden.h) on the
+// trace: a segment longer than 5 ms is quiet (every 5 ms window in it or
+// within ±20 ms of it sees, within ±20 ms, values within half a band of
+// the segment's max and min),
+// and a segment that could be merged with its sibling into a quiet piece
+// would have been (both halves of a quiet parent are never written).
+TEST(GoldenEnvelope, SegmentsAreQuietOrFineAndNoCoarserPieceWasQuiet) {
+  const Trace trace = MakeTrace({.bump_row = 27003, .bump_ticks = 40, .bump_n = 2.0});
+  const Golden g = MakeGolden(trace, Metrics(), Meta(), kNoOverrides);
+  for (const GoldenSignal& s : g.signals) {
+    const size_t col = trace.ColumnIndex(s.name);
+    const GoldenTolerance t = DefaultGoldenTolerance(s.name);
+    // Quiet test of rows [a, b) by brute force over its 5 ms windows.
+    auto quiet = [&](size_t a, size_t b) {
+      double lo = trace.at(a, col), hi = lo;
+      for (size_t r = a; r < b; ++r) lo = std::min(lo, trace.at(r, col)), hi = std::max(hi, trace.at(r, col));
+      const double level = lo <= 0 && hi >= 0 ? 0.0 : std::min(std::abs(lo), std::abs(hi));
+      const double limit = 0.5 * (t.abs + t.rel * level);
+      const size_t first = a >= 20 ? (a - 20) / 5 * 5 : 0;
+      const size_t last = std::min(kRows, (b + 20 + 4) / 5 * 5);
+      for (size_t w = first; w < last; w += 5) {
+        const size_t from = w >= 20 ? (w - 20) / 5 * 5 : 0;
+        const size_t to = std::min(kRows, (w + 5 + 20 + 4) / 5 * 5);
+        double seen_lo = trace.at(from, col), seen_hi = seen_lo;
+        for (size_t r = from; r < to; ++r) {
+          seen_lo = std::min(seen_lo, trace.at(r, col));
+          seen_hi = std::max(seen_hi, trace.at(r, col));
+        }
+        if (hi - seen_hi > limit || seen_lo - lo > limit) return false;
+      }
+      return true;
+    };
+    for (size_t k = 0; k < s.start_row.size(); ++k) {
+      const size_t a = s.start_row[k];
+      const size_t b = k + 1 < s.start_row.size() ? s.start_row[k + 1] : kRows;
+      if (b - a > 5) {
+        ASSERT_TRUE(quiet(a, b)) << s.name << " segment at row " << a;
+      }
+      // Its parent on the fixed grid (twice its nominal length).
+      size_t len = 5;
+      while (len < b - a) len *= 2;
+      if (len >= 1280) continue;
+      const size_t pa = a / (2 * len) * (2 * len);
+      const size_t pb = std::min(kRows, pa + 2 * len);
+      if (pb - pa == b - a) continue;  // the run's last, cut block
+      EXPECT_FALSE(quiet(pa, pb)) << s.name << " rows [" << pa << ", " << pb
+                                  << ") are quiet but were cut";
+    }
   }
 }
 
@@ -391,10 +489,12 @@ TEST(GoldenCompare, ForceScaledBy120PercentFailsWithItsDeviation) {
   ASSERT_EQ(Problems(c).size(), 1u) << Joined(c);
   // 15 N contact from 5 s becomes 18 N (band 1 + 0.05·15); the 30 N spike
   // becomes 36 N: the largest deviation, 6 N against a ±2.505 N band
-  // (1 + 0.05·30 + half the 0.01 N resolution).
+  // (1 + 0.05·30 + half the 0.01 N resolution). Out of band from 5 s to the
+  // end: 7000 of the 8000 windows of 5 ms.
   EXPECT_EQ(c.failures[0],
-            "f_plate_peak: leaves its band first at t = 5 s; largest deviation 6 N at t = 15.6 s "
-            "(window max: run 36, golden 30, band ±2.505); out of band in 1400 of 1600 windows");
+            "f_plate_peak: leaves its band first at t = 5 s; largest deviation 6 N at t = 15.62 s "
+            "(max: run 36, golden 30, band ±2.505); out of band in 7000 of 8000 windows of 5 "
+            "ticks");
   EXPECT_THAT(c.Summary(), HasSubstr("golden made with faultbench 0.4.0, commit f171219affa8, "
                                      "Bullet 3.24, compiler GNU 12.2.0"));
   EXPECT_EQ(c.ToJson()["failures"].size(), 2u);
@@ -419,15 +519,70 @@ TEST(GoldenCompare, SpikeShiftedWithinShiftTolerancePasses) {
 
 TEST(GoldenCompare, SpikeShiftedBeyondShiftToleranceFails) {
   const Golden g = MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides);
-  for (long shift : {60L, -60L}) {
+  // v2's 25 ms windows let up to 49 ms pass; at 5 ms, 30 ms is beyond.
+  for (long shift : {60L, -60L, 30L, -30L}) {
     const GoldenComparison c = CompareToGolden(g, MakeTrace({.spike_shift_ticks = shift}),
                                                Metrics(), Meta(), kNoOverrides);
     EXPECT_FALSE(c.pass) << "shift " << shift;
     ASSERT_EQ(Problems(c).size(), 1u) << Joined(c);
     EXPECT_THAT(c.failures[0], HasSubstr("f_plate_peak: leaves its band first at t = "));
-    // Both the vanished spike (window at 15.6 s) and the new one fail.
-    EXPECT_THAT(c.failures[0], HasSubstr("window max: run "));
-    EXPECT_THAT(c.failures[0], HasSubstr("out of band in 2 of 1600 windows"));
+    // Both the vanished spike (its 5 ms segment at 15.62 s) and the new one
+    // fail, one 5 ms window each.
+    EXPECT_THAT(c.failures[0], HasSubstr("(max: run "));
+    EXPECT_THAT(c.failures[0], HasSubstr("out of band in 2 of 8000 windows of 5 ticks"));
+  }
+}
+
+// A change confined to a quiet phase (f_plate_peak holds 15 N with a slow
+// ripple from 5 s; its segments there are 80-640 ms long) is caught: a bump
+// of 3 N for 100 ms, more than the band (1 + 0.05·14.5 N) plus the half
+// band a coarse segment may add and the ripple's 0.1 N within ±25 ms, fails
+// in every 5 ms window it touches and nowhere else; one of 1 N (within the
+// band) passes, as it would against a 5 ms golden. Oracle: the bump's rows.
+TEST(GoldenCompare, AChangeConfinedToAQuietPhaseIsCaught) {
+  const Golden g = MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides);
+  const GoldenSignal& s = Signal(g, "f_plate_peak");
+  const size_t seg = SegmentOf(s, 27003);
+  const size_t seg_end = seg + 1 < s.start_row.size() ? s.start_row[seg + 1] : kRows;
+  ASSERT_GE(seg_end - s.start_row[seg], 80u) << "not a quiet phase: the test would prove nothing";
+  for (double bump : {3.0, -3.0}) {
+    const GoldenComparison c = CompareToGolden(
+        g, MakeTrace({.bump_row = 27003, .bump_ticks = 100, .bump_n = bump}), Metrics(), Meta(),
+        kNoOverrides);
+    EXPECT_FALSE(c.pass) << bump;
+    ASSERT_EQ(Problems(c).size(), 1u) << Joined(c);
+    // Rows 27003-27102: the windows from 27.000 s to 27.100 s, 21 of them.
+    EXPECT_THAT(c.failures[0], HasSubstr("f_plate_peak: leaves its band first at t = 27 s; "));
+    EXPECT_THAT(c.failures[0], HasSubstr("out of band in 21 of 8000 windows of 5 ticks"));
+  }
+  for (double bump : {1.0, -1.0}) {
+    const GoldenComparison c = CompareToGolden(
+        g, MakeTrace({.bump_row = 27003, .bump_ticks = 100, .bump_n = bump}), Metrics(), Meta(),
+        kNoOverrides);
+    EXPECT_TRUE(c.pass) << bump << ": " << Joined(c);
+  }
+}
+
+// A short spike near an event is caught where it is: 2 ticks of +6 N 25 ms
+// after the 30 N impact (v2's 25 ms windows and their ±1 window shift hid it
+// under the impact) and 3 ticks of +5 N 50 ms after the contact starts.
+TEST(GoldenCompare, AShortSpikeNearAnEventIsCaught) {
+  const Golden g = MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides);
+  struct Spike {
+    size_t row, ticks;
+    double n;
+    const char* first;
+  };
+  for (const Spike& spike : {Spike{kSpikeRow + 25, 2, 6.0, "t = 15.645 s"},
+                             Spike{5050, 3, 5.0, "t = 5.05 s"}}) {
+    const GoldenComparison c = CompareToGolden(
+        g, MakeTrace({.bump_row = spike.row, .bump_ticks = spike.ticks, .bump_n = spike.n}),
+        Metrics(), Meta(), kNoOverrides);
+    EXPECT_FALSE(c.pass) << spike.row;
+    ASSERT_EQ(Problems(c).size(), 1u) << Joined(c);
+    EXPECT_THAT(c.failures[0],
+                HasSubstr(std::string("f_plate_peak: leaves its band first at ") + spike.first));
+    EXPECT_THAT(c.failures[0], HasSubstr("out of band in 1 of 8000 windows of 5 ticks"));
   }
 }
 
@@ -469,7 +624,7 @@ TEST(GoldenCompare, AnEarlyStopSaysSoAndComparesWhatBothCover) {
   EXPECT_EQ(c.failures[0],
             "early stop: the run ends at t = 39.011 s (39011 rows), the golden's at t = 40 s "
             "(40000 rows); the run stopped early: " + why +
-                "; signals compared over the 1560 windows both cover completely (up to t = 39 s), "
+                "; signals compared over what both cover completely (up to t = 39.01 s), "
                 "metrics not compared (they are of the whole run)");
   EXPECT_EQ(c.failures.back(), c.provenance);
   EXPECT_EQ(Joined(c).find("different case"), std::string::npos);
@@ -478,7 +633,8 @@ TEST(GoldenCompare, AnEarlyStopSaysSoAndComparesWhatBothCover) {
                       Meta(), kNoOverrides, why);
   ASSERT_EQ(Problems(c).size(), 2u) << Joined(c);
   EXPECT_THAT(c.failures[1], HasSubstr("tcp_z: leaves its band first at t = 20 s"));
-  EXPECT_THAT(c.failures[1], HasSubstr("out of band in 760 of 1560 windows"));
+  // 20 s to 39.01 s: 3802 of the 7802 windows of 5 ms both cover.
+  EXPECT_THAT(c.failures[1], HasSubstr("out of band in 3802 of 7802 windows of 5 ticks"));
   // The golden's run was the short one.
   const Golden short_golden =
       MakeGolden(MakeTrace({.rows = 20000}), Metrics(), Meta(), kNoOverrides);
@@ -487,7 +643,7 @@ TEST(GoldenCompare, AnEarlyStopSaysSoAndComparesWhatBothCover) {
   EXPECT_EQ(c.failures[0],
             "the golden's run stopped early: this run ends at t = 40 s (40000 rows), the "
             "golden's at t = 20 s (20000 rows); review the change and bless again; signals "
-            "compared over the 800 windows both cover completely (up to t = 20 s), metrics not "
+            "compared over what both cover completely (up to t = 20 s), metrics not "
             "compared (they are of the whole run)");
 }
 
@@ -499,7 +655,7 @@ TEST(GoldenCompare, MissingOrExtraSignalFails) {
   EXPECT_EQ(Joined(c), "e_kin_j: in the golden but not in the run's trace\n");
   c = CompareToGolden(g, MakeTrace({.extra_column = true}), Metrics(), Meta(), kNoOverrides);
   EXPECT_FALSE(c.pass);
-  EXPECT_EQ(Joined(c), "p_ctrl_w: in the run's trace but not in the golden\n");
+  EXPECT_EQ(Joined(c), "w_ctrl_j: in the run's trace but not in the golden\n");
 }
 
 TEST(GoldenCompare, MetadataMismatchFailsNamingTheField) {
@@ -679,16 +835,23 @@ TEST_F(GoldenReadErrors, MissingFile) {
 }
 
 TEST_F(GoldenReadErrors, TruncatedByWholeLines) {
-  // Cut the last three rows.
+  // Cut the last three rows (of e_kin_j, the last block).
   std::string cut = text_;
   for (int i = 0; i < 3; ++i) cut.resize(cut.rfind('\n', cut.size() - 2) + 1);
   WriteSealed(cut);
-  EXPECT_EQ(ReadError(), path_.string() + ": 1597 of the header's 1600 window rows: truncated");
+  const size_t n = Signal(MakeGolden(MakeTrace(), Metrics(), Meta(), kNoOverrides), "e_kin_j").min.size();
+  EXPECT_EQ(ReadError(), path_.string() + ": e_kin_j: " + std::to_string(n - 3) + " of its " +
+                             std::to_string(n) + " segments: truncated");
+  // A whole block cut.
+  WriteSealed(text_.substr(0, text_.find("# e_kin_j (J)")));
+  EXPECT_EQ(ReadError(), path_.string() +
+                             ": no block for signal e_kin_j ('# e_kin_j (J): t_s,min,max'): "
+                             "truncated");
 }
 
 TEST_F(GoldenReadErrors, TruncatedInsideTheLastRow) {
   const size_t last_row = text_.rfind('\n', text_.size() - 2) + 1;
-  WriteSealed(text_.substr(0, last_row + 20));
+  WriteSealed(text_.substr(0, last_row + 2));
   EXPECT_THAT(ReadError(), HasSubstr(": short last row ("));
   EXPECT_THAT(ReadError(), HasSubstr(" fields): truncated"));
   // A cut that keeps every field but not the end of the line: the last
@@ -701,8 +864,8 @@ TEST_F(GoldenReadErrors, TruncatedInsideTheLastRow) {
 }
 
 TEST_F(GoldenReadErrors, GarbageInARowNamesLineAndColumn) {
-  // Replace the first value of the spike's window row (t = 15.6).
-  const size_t row = text_.find("\n15.6,") + 1;
+  // Replace the min of the spike's segment row (t = 15.62).
+  const size_t row = text_.find("\n15.62,") + 1;
   const size_t line_no =
       static_cast<size_t>(std::count(text_.begin(), text_.begin() + row, '\n')) + 1;
   const size_t field = text_.find(',', row) + 1;
@@ -711,13 +874,13 @@ TEST_F(GoldenReadErrors, GarbageInARowNamesLineAndColumn) {
   bad.replace(field, field_end - field, "garbage");
   WriteSealed(bad);
   EXPECT_EQ(ReadError(), path_.string() + ": line " + std::to_string(line_no) +
-                             ", column 2 (f_plate_peak_min): bad number 'garbage' (unparsable)");
+                             ", column 2 (f_plate_peak min): bad number 'garbage' (unparsable)");
 }
 
 TEST_F(GoldenReadErrors, BadTagAndBadJson) {
   WriteText(path_, "t_s,a_min,a_max\n0,1,2\n");
   EXPECT_EQ(ReadError(), path_.string() +
-                             ": line 1: expected '# faultbench golden v2 sha256:<sha256>', got "
+                             ": line 1: expected '# faultbench golden v3 sha256:<sha256>', got "
                              "'t_s,a_min,a_max': not a faultbench golden file "
                              "(unparsable)");
   std::string bad = text_;
@@ -725,16 +888,32 @@ TEST_F(GoldenReadErrors, BadTagAndBadJson) {
   WriteSealed(bad);
   EXPECT_THAT(ReadError(), HasSubstr(": bad header JSON: "));
   bad = text_;
-  bad.replace(bad.find("\"window_ticks\""), 14, "\"window_tix\"");
+  bad.replace(bad.find("\"fine_ticks\""), 12, "\"fine_tix\"");
   WriteSealed(bad);
-  EXPECT_THAT(ReadError(), HasSubstr(": header/window_ticks is missing (unparsable)"));
+  EXPECT_THAT(ReadError(), HasSubstr(": header/fine_ticks is missing (unparsable)"));
   bad = text_;
-  bad.replace(bad.find("t_s,f_plate_peak_min"), 20, "t_s,f_plate_peak_MIN");
+  bad.replace(bad.find("# f_plate_peak (N): t_s,min,max"), 31, "# f_plate_peak (N): t_s,min,MAX");
   WriteSealed(bad);
-  EXPECT_THAT(ReadError(), HasSubstr(": CSV column 2 is 'f_plate_peak_MIN', the signal list says "
-                                     "'f_plate_peak_min' (unparsable)"));
+  EXPECT_THAT(ReadError(), HasSubstr(" is '# f_plate_peak (N): t_s,min,MAX', the signal list says "
+                                     "'# f_plate_peak (N): t_s,min,max' (unparsable)"));
   WriteSealed(text_ + text_.substr(text_.rfind('\n', text_.size() - 2) + 1));
-  EXPECT_THAT(ReadError(), HasSubstr(": more rows than the header's 1600 windows (unparsable)"));
+  EXPECT_THAT(ReadError(), HasSubstr(": more rows than the signal list's segments (unparsable)"));
+  // Segment starts: on the 5 ms grid, increasing, at most 1.28 s apart.
+  bad = text_;
+  bad.replace(bad.find("\n15.62,") + 1, 5, "15.621");
+  WriteSealed(bad);
+  EXPECT_THAT(ReadError(), HasSubstr(", column 1 (f_plate_peak t_s): segment start 15.621 s is not "
+                                     "on the grid of 5 ticks (unparsable)"));
+  bad = text_;
+  bad.replace(bad.find("\n15.62,") + 1, 5, "1");
+  WriteSealed(bad);
+  EXPECT_THAT(ReadError(), HasSubstr(", column 1 (f_plate_peak t_s): segment start 1 s is not "
+                                     "after the previous start and at most 1280 ticks from it"));
+  bad = text_;
+  const size_t block = bad.find("# f_plate_peak (N): t_s,min,max\n0,0,0\n") + 32;
+  bad.replace(block, 6, "1,0,0\n");
+  WriteSealed(bad);
+  EXPECT_THAT(ReadError(), HasSubstr("segment start 1 s is not 0 (the first segment starts the run)"));
 }
 
 TEST_F(GoldenReadErrors, CrlfLineEnds) {
@@ -753,7 +932,7 @@ TEST_F(GoldenReadErrors, OverOneMebibyte) {
   WriteText(path_, text_ + std::string(kGoldenMaxBytes, '0'));
   EXPECT_EQ(ReadError(), path_.string() + ": golden file is " +
                              std::to_string(text_.size() + kGoldenMaxBytes) +
-                             " bytes, over the 1048576-byte (1 MiB) limit");
+                             " bytes, over the 4194304-byte (4 MiB) limit");
 }
 
 // A header field replaced by `value` in the text (the first `"key": ...,` line).
@@ -768,9 +947,9 @@ std::string WithHeaderField(const std::string& text, const std::string& key,
 }
 
 TEST_F(GoldenReadErrors, HandEditFailsTheChecksum) {
-  // One digit of the spike's window row changed, checksum left as it was.
+  // One digit of the spike's segment row changed, checksum left as it was.
   std::string bad = text_;
-  const size_t row = bad.find("\n15.6,") + 1;
+  const size_t row = bad.find("\n15.62,") + 1;
   bad[row + 3] = bad[row + 3] == '9' ? '8' : '9';
   WriteText(path_, bad);
   const std::string recorded = text_.substr(text_.find("sha256:") + 7, 12);
@@ -788,6 +967,14 @@ TEST_F(GoldenReadErrors, HandEditFailsTheChecksum) {
   EXPECT_EQ(ReadError(), path_.string() +
                              ": line 1: format v1 (no checksum) is no longer read: re-bless it "
                              "with `faultbench bless`");
+  // A v2 file (25 ms windows of every signal), sealed: a clear message
+  // naming the run to bless, never a crash or a pass.
+  WriteText(path_, "# faultbench golden v2 sha256:" + std::string(64, 'a') + text_.substr(text_.find('\n')));
+  EXPECT_EQ(ReadError(), path_.string() +
+                             ": line 1: format v2 (25 ms windows of every signal) is no longer "
+                             "read; this faultbench reads format v3 (adaptive segments of the "
+                             "judged signals): re-bless it with `faultbench bless --case "
+                             "contact_loss --controller energy_aware_impedance`");
 }
 
 TEST_F(GoldenReadErrors, NonUtf8ByteFailsWithAStorableMessage) {
@@ -802,10 +989,10 @@ TEST_F(GoldenReadErrors, NonUtf8ByteFailsWithAStorableMessage) {
   const std::string error = ReadError();
   EXPECT_THAT(error, HasSubstr(": bad header JSON: "));
   EXPECT_THAT(error, HasSubstr("\\xff"));
-  // In a CSV field: a bad number, byte escaped.
+  // In a row: a bad number, byte escaped.
   bad = text_;
-  const size_t row = bad.find("\n15.6,") + 1;
-  bad.replace(row + 5, 1, "\xc3");
+  const size_t row = bad.find("\n15.62,") + 1;
+  bad.replace(row + 6, 1, "\xc3");
   WriteSealed(bad);
   EXPECT_THAT(ReadError(), HasSubstr("): bad number '"));
   EXPECT_THAT(ReadError(), HasSubstr("\\xc3"));
@@ -813,12 +1000,15 @@ TEST_F(GoldenReadErrors, NonUtf8ByteFailsWithAStorableMessage) {
 
 TEST_F(GoldenReadErrors, HugeCountsFailBeforeAllocating) {
   // Far more rows than the file can hold: no bad_alloc, a named field.
-  WriteSealed(WithHeaderField(WithHeaderField(text_, "trace_rows", "18446744073709551615"),
-                              "windows", "18446744073709551615"));
+  WriteSealed(WithHeaderField(text_, "trace_rows", "18446744073709551615"));
   EXPECT_THAT(ReadError(), HasSubstr(": header/trace_rows = 18446744073709551615: must be an "
                                      "integer in [1, "));
-  WriteSealed(WithHeaderField(text_, "windows", "4000000000000"));
-  EXPECT_THAT(ReadError(), HasSubstr(": header/windows = 4000000000000: must be an integer in [1, "));
+  std::string bad = text_;
+  const size_t count = bad.find("\"segments\": ") + 12;
+  bad.replace(count, bad.find('}', count) - count, "4000000000000");
+  WriteSealed(bad);
+  EXPECT_THAT(ReadError(),
+              HasSubstr(": header/signals/0/segments = 4000000000000: must be an integer in [1, "));
   WriteSealed(WithHeaderField(text_, "trace_rows", "-1"));
   EXPECT_THAT(ReadError(), HasSubstr(": header/trace_rows = -1: must be an integer in [1, "));
 }
@@ -829,13 +1019,15 @@ TEST_F(GoldenReadErrors, IntegerFieldsAreNotTruncated) {
                                      "[1, 1000000] (unparsable)"));
   WriteSealed(WithHeaderField(text_, "physics_substeps", "2.0"));
   EXPECT_THAT(ReadError(), HasSubstr(": header/physics_substeps = 2.0: must be an integer"));
-  WriteSealed(WithHeaderField(text_, "window_ticks", "25.5"));
-  EXPECT_THAT(ReadError(), HasSubstr(": header/window_ticks = 25.5: must be an integer"));
+  WriteSealed(WithHeaderField(text_, "fine_ticks", "5.5"));
+  EXPECT_THAT(ReadError(), HasSubstr(": header/fine_ticks = 5.5: must be an integer"));
   WriteSealed(WithHeaderField(text_, "control_dt_s", "\"0.001\""));
   EXPECT_THAT(ReadError(), HasSubstr(": header/control_dt_s = \"0.001\": must be a finite number"));
-  WriteSealed(WithHeaderField(text_, "window_s", "0.5"));
-  EXPECT_THAT(ReadError(), HasSubstr(": header: window_s = 0.5 is not window_ticks 25 x "
-                                     "control_dt_s 0.001 (unparsable)"));
+  // A golden segmented otherwise (another bench version) is not compared.
+  WriteSealed(WithHeaderField(text_, "quiet_spread", "0.25"));
+  EXPECT_THAT(ReadError(), HasSubstr(": header: fine_ticks 5, coarsest_ticks 1280, quiet_spread "
+                                     "0.25: this faultbench segments with 5, 1280 and 0.5; "
+                                     "re-bless"));
   WriteSealed(WithHeaderField(text_, "case_name", "7"));
   EXPECT_THAT(ReadError(), HasSubstr(": header/case_name = 7: must be a string (unparsable)"));
   std::string bad = text_;
@@ -857,15 +1049,15 @@ TEST(GoldenTrust, TheGoldensOwnResolutionAndTolerancesAreNotTrusted) {
       text.replace(begin, text.find_first_of(",}", begin) - begin, "1e300");
     }
   }
-  const size_t csv = text.find("\nt_s,") + 1;
-  const size_t rows = text.find('\n', csv) + 1;
+  const size_t rows = text.find("\n}\n") + 3;
   std::string zeroed = text.substr(0, rows);
   std::istringstream in(text.substr(rows));
   for (std::string line; std::getline(in, line);) {
-    const size_t comma = line.find(',');
-    zeroed += line.substr(0, comma);
-    for (size_t c = comma; c != std::string::npos; c = line.find(',', c + 1)) zeroed += ",0";
-    zeroed += "\n";
+    if (line.rfind("# ", 0) == 0) {
+      zeroed += line + "\n";
+      continue;
+    }
+    zeroed += line.substr(0, line.find(',')) + ",0,0\n";
   }
   std::string error;
   const std::optional<Golden> g = ParseGolden(Reseal(zeroed), "zero.golden", &error);
@@ -875,6 +1067,43 @@ TEST(GoldenTrust, TheGoldensOwnResolutionAndTolerancesAreNotTrusted) {
   EXPECT_FALSE(c.pass);
   EXPECT_THAT(c.Summary(), HasSubstr("f_plate_peak: leaves its band first at t = 5 s"));
   EXPECT_THAT(c.Summary(), HasSubstr("band ±1.005)"));  // the bench's 1 N + 0.005 N rounding
+}
+
+// Nor is its segmenting: a golden whose f_plate_peak is one segment per
+// 1.28 s block, each holding the run's true min and max there (so every run
+// value is inside it and every extreme is reached), with a valid checksum,
+// reads and fails against that very run: within a coarse segment the run
+// must come near its extremes within ±shift of every place.
+TEST(GoldenTrust, AGoldenCutCoarserThanItsRunFails) {
+  const Trace trace = MakeTrace();
+  Golden g = MakeGolden(trace, Metrics(), Meta(), kNoOverrides);
+  GoldenSignal* s = nullptr;
+  for (GoldenSignal& sig : g.signals) {
+    if (sig.name == "f_plate_peak") s = &sig;
+  }
+  ASSERT_NE(s, nullptr);
+  const size_t col = trace.ColumnIndex("f_plate_peak");
+  s->start_row.clear(), s->t_s.clear(), s->min.clear(), s->max.clear();
+  for (size_t a = 0; a < kRows; a += 1280) {
+    double lo = trace.at(a, col), hi = lo;
+    for (size_t r = a; r < std::min(kRows, a + 1280); ++r) {
+      lo = std::min(lo, trace.at(r, col));
+      hi = std::max(hi, trace.at(r, col));
+    }
+    s->start_row.push_back(a);
+    s->t_s.push_back(a * 1e-3);
+    s->min.push_back(std::round(lo * 100) / 100);
+    s->max.push_back(std::round(hi * 100) / 100);
+  }
+  std::string error;
+  const std::optional<Golden> read = ParseGolden(GoldenToText(g), "coarse.golden", &error);
+  ASSERT_TRUE(read.has_value()) << error;
+  const GoldenComparison c = CompareToGolden(*read, trace, Metrics(), Meta(), kNoOverrides);
+  EXPECT_FALSE(c.pass);
+  ASSERT_EQ(Problems(c).size(), 1u) << Joined(c);
+  // The block [3.84, 5.12) s: 0 N, then 15 N from 5 s; the run is far from
+  // 15 N before 4.98 s.
+  EXPECT_THAT(c.failures[0], HasSubstr("f_plate_peak: leaves its band first at t = 3.84 s"));
 }
 
 // Seeded random corruption of a shipped golden: every single-byte change and
@@ -917,8 +1146,10 @@ TEST(GoldenTrust, RandomByteChangesAndBitFlipsOfAShippedGoldenAllFail) {
 TEST(GoldenBless, DescribesNewAndChangedGoldens) {
   const Golden before = MakeGolden(MakeTrace(), Metrics(27.0), Meta(), kNoOverrides);
   const std::string fresh = DescribeBlessChange(std::nullopt, before);
-  EXPECT_THAT(fresh, HasSubstr("bless contact_loss x energy_aware_impedance: new golden (1600 "
-                               "windows of 0.025 s, 5 signals)"));
+  size_t segments = 0;
+  for (const GoldenSignal& s : before.signals) segments += s.min.size();
+  EXPECT_THAT(fresh, HasSubstr("bless contact_loss x energy_aware_impedance: new golden (4 "
+                               "signals in " + std::to_string(segments) + " segments)"));
   EXPECT_THAT(fresh, HasSubstr("\n    impact_force_contact_loss_n: 27.0\n"));
 
   GoldenMetadata m = Meta();
@@ -930,7 +1161,7 @@ TEST(GoldenBless, DescribesNewAndChangedGoldens) {
   EXPECT_THAT(change, HasSubstr("\n  metadata git_commit: \"f171219affa8\" -> \"0123456789ab\"\n"));
   EXPECT_THAT(change, HasSubstr("\n    impact_force_contact_loss_n: 27.0 -> 35.0 (+8)\n"));
   EXPECT_THAT(change, HasSubstr("\n    peak_f_ext_n: 15.7 -> 15.7 (unchanged)\n"));
-  EXPECT_THAT(change, HasSubstr("\n  f_plate_peak: largest change 6 N at t = 15.6 s (before 30, "
+  EXPECT_THAT(change, HasSubstr("\n  f_plate_peak: largest change 6 N at t = 15.62 s (before 30, "
                                 "after 36, band ±2.505)\n"));
   EXPECT_THAT(change, ::testing::Not(HasSubstr("tcp_z: largest change")));
   EXPECT_THAT(DescribeBlessChange(before, before),

@@ -780,7 +780,7 @@ void Builder::RunPage(const RunData& d) {
         plot.t0_s = 0;
         plot.t1_s = t_end;
         plot.shades = shades;
-        plot.series.push_back({"golden band ± tolerance", "#7f7f7f", &d.golden->window_t_s, lo, hi, 1.0, true});
+        plot.series.push_back({"golden band ± tolerance", "#7f7f7f", &gs->t_s, lo, hi, 1.0, true});
         plot.series.push_back({"this run", Palette::For(0), &p.golden.t_s, &p.golden.min.at(sig), &p.golden.max.at(sig), 1.0, false});
         if (oob) plot.vlines.push_back({oob->second, "first out of band t = " + Num(oob->second, 6) + " s", "#d62728"});
         std::string zoom;
