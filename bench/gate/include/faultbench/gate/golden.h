@@ -33,7 +33,8 @@
 // Segments adapt to each signal (MakeGolden): the run is cut into fixed
 // blocks of kGoldenCoarsestTicks (1.28 s) and a block is halved, again and
 // again down to kGoldenFineTicks (5 ms), until every piece is quiet or 5 ms
-// long. A piece is quiet if each of its 5 ms windows sees, within ±shift_s
+// long. A piece is quiet if each 5 ms window in it or within ±shift_s of
+// it (every place the comparison holds to the piece) sees, within ±shift_s
 // (what the comparison allows anyway), a largest value within
 // kGoldenQuietSpread (1/2) of the signal's band of the piece's max, and a
 // smallest value as close to its min (band: abs + rel·|value| at the
