@@ -132,6 +132,21 @@ TEST(Gate, DeletedGoldenFails) {
   fs::remove(BlessNominal(dir));
   const std::string reasons = RunNominal(dir, "", 1);
   EXPECT_NE(reasons.find("no golden file"), std::string::npos) << reasons;
+  // The hint names the case file that was run, the controller and the golden
+  // folder: typed as printed (plus an output folder), it blesses this golden
+  // and the run then passes.
+  const std::string key = "`faultbench ";
+  const size_t from = reasons.find(key);
+  ASSERT_NE(from, std::string::npos) << reasons;
+  const size_t to = reasons.find('`', from + 1);
+  ASSERT_NE(to, std::string::npos) << reasons;
+  const std::string command = reasons.substr(from + key.size(), to - from - key.size());
+  EXPECT_NE(command.find("--golden " + (dir / "golden").string()), std::string::npos) << command;
+  EXPECT_NE(command.find("faults/cases/nominal.json"), std::string::npos) << command;
+  const Result r = Cli(command + " --out " + (dir / "rebless").string(), dir / "rebless.log");
+  EXPECT_EQ(r.exit_code, 0) << command << "\n" << r.output;
+  EXPECT_TRUE(fs::exists(dir / "golden" / "nominal" / "cartesian_impedance.golden"));
+  EXPECT_EQ(RunNominal(dir, "", 0), "");
 }
 
 TEST(Gate, ControllerWithDoubledStiffnessFailsAgainstTheStockGolden) {

@@ -222,6 +222,38 @@ RunResult ResultOfRun(const RunRecord& r, const std::string& trace_sha256,
   return out;
 }
 
+namespace {
+
+// A word of a shell command line: as is when it is plain, else in single
+// quotes (with ' written as '\'').
+std::string ShellWord(const std::string& word) {
+  const bool plain = !word.empty() && word.find_first_not_of(
+                                          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                          "0123456789_-./=:+,@%") == std::string::npos;
+  if (plain) return word;
+  std::string out = "'";
+  for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// The golden's own message suggests `faultbench bless --case <case>
+// --controller <label>`, from the golden's path alone; the run knows the case
+// file and the controller it was given and the golden folder, so the command
+// it prints works as typed.
+std::string WithBlessCommand(const std::string& error, const SuiteItem& item,
+                             const SuiteOptions& options) {
+  const size_t from = error.find("`faultbench bless");
+  if (from == std::string::npos) return error;
+  const size_t to = error.find('`', from + 1);
+  if (to == std::string::npos) return error;
+  const std::string command = "faultbench bless --case " + ShellWord(item.scenario.source.string()) +
+                              " --controller " + ShellWord(item.controller.name) + " --golden " +
+                              ShellWord(options.golden_dir.string());
+  return error.substr(0, from + 1) + command + error.substr(to);
+}
+
+}  // namespace
+
 RunResult EvaluateRun(const SuiteItem& item, const RunRecord& record,
                       const std::string& trace_sha256, const SuiteOptions& options,
                       const RunSettings& settings,
@@ -314,7 +346,7 @@ RunResult EvaluateRun(const SuiteItem& item, const RunRecord& record,
     g.file = golden_file.string();
     if (!golden) {
       g.comparison.pass = false;
-      g.comparison.failures = {error};
+      g.comparison.failures = {WithBlessCommand(error, item, options)};
     } else {
       g.comparison = CompareToGolden(
           *golden, trace, metrics, meta, item.scenario.golden_tolerances,
