@@ -628,3 +628,42 @@ TEST_F(ShardMerge, MergeRefusesWhatWouldNotEqualTheOneMachineRun) {
 }
 
 }  // namespace
+
+namespace {
+
+// A sweep split over shards: each shard's envelope tables cover only its own
+// runs, the merged folder's are recomputed over all runs and equal the
+// one-machine tables (and differ from every shard's, so the test fails if
+// merge copied a shard's).
+TEST(ShardMergeSweep, TheMergedEnvelopeTablesAreTheOneMachineTables) {
+  std::string pattern = (fs::temp_directory_path() / "faultbench_shard_sweep_XXXXXX").string();
+  ASSERT_NE(::mkdtemp(pattern.data()), nullptr);
+  const fs::path dir = pattern;
+  std::ofstream(dir / "sweep.json")
+      << R"({"name": "sw", "description": "2 s nominal at two estimator bandwidths",
+             "duration_s": 2, "faults": [],
+             "task_expectations": {"screw_removed": "not_checked"},
+             "model": {"estimator": {"bandwidth_per_s": 100}},
+             "sweep": {"/model/estimator/bandwidth_per_s": [20, 100]}})";
+  const std::string args = "--case " + (dir / "sweep.json").string() + " --trace none --jobs 2";
+  const Result one = Faultbench("run " + args + " --out " + (dir / "one").string(), dir / "one.log");
+  ASSERT_NE(one.exit_code, 2) << one.output;
+  for (int i = 1; i <= 2; ++i) {
+    const Result s = Faultbench("run " + args + " --shard " + std::to_string(i) + "/2 --out " +
+                                    (dir / ("s" + std::to_string(i))).string(),
+                                dir / ("s" + std::to_string(i) + ".log"));
+    ASSERT_NE(s.exit_code, 2) << s.output;
+  }
+  const Result m = Faultbench("merge " + (dir / "s1").string() + " " + (dir / "s2").string() +
+                                  " --out " + (dir / "merged").string(),
+                              dir / "merge.log");
+  EXPECT_EQ(m.exit_code, one.exit_code) << m.output;
+  const json one_sweeps = ReadJson(dir / "one" / "summary.json").at("sweeps");
+  EXPECT_EQ(ReadJson(dir / "merged" / "summary.json").at("sweeps"), one_sweeps);
+  for (const char* s : {"s1", "s2"}) {
+    EXPECT_NE(ReadJson(dir / s / "summary.json").at("sweeps"), one_sweeps) << s;
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
