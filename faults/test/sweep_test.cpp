@@ -271,6 +271,12 @@ TEST(Sweep, ShippedSweepsLoad) {
   // About 1,000 runs with the three built-in controllers.
   EXPECT_GE(3 * severity.cases.size(), 900u);
   EXPECT_LE(3 * severity.cases.size(), 1100u);
+  // The claims map's sweep: 3 push forces x 4 bandwidths x 7 engagement
+  // forces (faults/README.md, "The claims map").
+  const LoadedCaseFile claims = LoadCaseFile(DataFile("faults/sweeps/paper_claims.json"),
+                                             BuiltinFaults(), CellParams{}, TaskParams{});
+  ASSERT_TRUE(claims.sweep.has_value());
+  EXPECT_EQ(claims.cases.size(), 84u);
 }
 
 }  // namespace
