@@ -954,7 +954,11 @@ std::optional<Golden> ParseGolden(const std::string& text, const std::string& so
   const std::uint64_t max_rows = lines.size();
   std::vector<std::uint64_t> segments;  // per signal, as the header says
   try {
-    const nlohmann::json h = nlohmann::json::parse(json_text);
+    // Strictly: nesting deeper than kMaxJsonDepth, NUL bytes, invalid UTF-8
+    // and out-of-range numbers are refused before nlohmann's recursive parse
+    // and copies see them (a 70,000-deep header overflowed the stack under
+    // AddressSanitizer).
+    const nlohmann::json h = ParseJsonText(json_text, where);
     GoldenMetadata& m = g.metadata;
     m.case_name = StringField(h, "case_name", where);
     m.controller = StringField(h, "controller", where);
@@ -1029,6 +1033,8 @@ std::optional<Golden> ParseGolden(const std::string& text, const std::string& so
     }
   } catch (const HeaderError& e) {
     return failed(e.message + " (unparsable)");
+  } catch (const InputError& e) {
+    return failed(std::string(e.what()) + " (unparsable)");
   } catch (const nlohmann::json::exception& e) {
     return failed("lines 2-" + std::to_string(close + 1) + ": bad header JSON: " + e.what() +
                   " (unparsable)");

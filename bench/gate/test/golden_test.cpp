@@ -928,7 +928,7 @@ TEST_F(GoldenReadErrors, BadTagAndBadJson) {
   std::string bad = text_;
   bad.replace(bad.find("\"case_name\": "), 13, "\"case_name\" ");
   WriteSealed(bad);
-  EXPECT_THAT(ReadError(), HasSubstr(": bad header JSON: "));
+  EXPECT_THAT(ReadError(), HasSubstr(": lines 2-55: header: not valid JSON: "));
   bad = text_;
   bad.replace(bad.find("\"fine_ticks\""), 12, "\"fine_tix\"");
   WriteSealed(bad);
@@ -1025,12 +1025,12 @@ TEST_F(GoldenReadErrors, NonUtf8ByteFailsWithAStorableMessage) {
   // Unsealed: the checksum catches it.
   WriteText(path_, bad);
   EXPECT_THAT(ReadError(), HasSubstr(": edited or corrupt (checksum "));
-  // Sealed again: the JSON reader rejects it, and the message (which quotes
-  // the byte) is still valid UTF-8.
+  // Sealed again: the strict JSON reader rejects it naming the byte, and the
+  // message is still valid UTF-8.
   WriteSealed(bad);
   const std::string error = ReadError();
-  EXPECT_THAT(error, HasSubstr(": bad header JSON: "));
-  EXPECT_THAT(error, HasSubstr("\\xff"));
+  EXPECT_THAT(error, HasSubstr(": header: line 10, column 16: invalid UTF-8 byte 0xFF; JSON "
+                               "text must be UTF-8 (unparsable)"));
   // In a row: a bad number, byte escaped.
   bad = text_;
   const size_t row = bad.find("\n15.62,") + 1;
@@ -1078,6 +1078,16 @@ TEST_F(GoldenReadErrors, IntegerFieldsAreNotTruncated) {
   WriteSealed(bad);
   EXPECT_THAT(ReadError(), HasSubstr(": header/metrics/impact_force_contact_loss_n: must be a "
                                      "number, string, boolean or null (unparsable)"));
+  // Nesting deeper than the strict reader's limit is refused before
+  // nlohmann's recursive parse and copies see it (70,000 levels overflowed
+  // the stack under AddressSanitizer; integration/fuzz/regression).
+  std::string deep = text_;
+  deep.replace(deep.find("\"impact_force_contact_loss_n\": 27.0"), 35,
+               "\"impact_force_contact_loss_n\": " + std::string(70000, '[') +
+                   std::string(70000, ']'));
+  WriteSealed(deep);
+  EXPECT_THAT(ReadError(), HasSubstr("nesting deeper than 64 levels of arrays and objects "
+                                     "(unparsable)"));
 }
 
 TEST(GoldenTrust, TheGoldensOwnResolutionAndTolerancesAreNotTrusted) {
