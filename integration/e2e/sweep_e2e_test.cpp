@@ -262,7 +262,16 @@ TEST(SweepE2E, ABadValueIsBadInputNamingTheVariant) {
   const auto unknown = faultbench::testing::RunFaultbench(
       "run --case no_such_sweep --out " + (dir / "out2").string(), dir / "u.log");
   EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
-  EXPECT_NE(unknown.output.find("; shipped sweeps: severity, smoke (or give a path to a .json file)"),
+  // The shipped sweeps, listed from the folder itself, in name order.
+  std::vector<std::string> sweeps;
+  for (const auto& e : fs::directory_iterator(fs::path(FAULTBENCH_SOURCE_DIR) / "faults" / "sweeps")) {
+    if (e.path().extension() == ".json") sweeps.push_back(e.path().stem().string());
+  }
+  std::sort(sweeps.begin(), sweeps.end());
+  ASSERT_GE(sweeps.size(), 2u);
+  std::string listed;
+  for (const std::string& name : sweeps) listed += (listed.empty() ? "" : ", ") + name;
+  EXPECT_NE(unknown.output.find("; shipped sweeps: " + listed + " (or give a path to a .json file)"),
             std::string::npos)
       << unknown.output;
 }
