@@ -11,3 +11,7 @@ faultbench_add_library(run
     src/merge.cpp
   PUBLIC faultbench::task faultbench::gate
   PRIVATE faultbench::report PkgConfig::SECCOMP)
+
+if(FAULTBENCH_BUILD_TESTS)
+  add_subdirectory(test)
+endif()

@@ -89,7 +89,8 @@ std::optional<std::string> PrefixRerunDifference(const SuiteItem& item, const Ru
 [[noreturn]] void RunChild(const SuiteItem& item, const std::filesystem::path& folder,
                            const SuiteOptions& options, const ControllerFactory& make_controller,
                            const FaultRegistry& faults, const RunSettings& settings,
-                           char* failure, std::size_t failure_size) {
+                           std::atomic<bool>& result_written, char* failure,
+                           std::size_t failure_size) {
   int code = 0;
   try {
     EnterRunSandbox(folder, options.golden_dir / item.scenario.name, options.bless);
@@ -114,6 +115,7 @@ std::optional<std::string> PrefixRerunDifference(const SuiteItem& item, const Ru
       WritePlotFile(trace, PlotFocusOf(result), folder / kPlotFileName);
     }
     WriteJsonFile(folder / "summary.json", result.ToJson());
+    result_written.store(true, std::memory_order_release);
   } catch (const std::exception& e) {
     // Bad input was checked before the suite started; anything here is a
     // failure of this run, recorded as its error with the simulated time it
@@ -127,6 +129,7 @@ std::optional<std::string> PrefixRerunDifference(const SuiteItem& item, const Ru
                     ErrorResult(item, std::string(e.what()) + " (at simulated t = " +
                                           FormatFixedSeconds(reached_s) + " s)")
                         .ToJson());
+      result_written.store(true, std::memory_order_release);
     } catch (const std::exception& e2) {
       // Tell the bench why (through the shared mapping; it writes the record).
       std::snprintf(failure, failure_size, "%s; then %s", e.what(), e2.what());
@@ -420,10 +423,14 @@ namespace {
 // tick) and, when it could not write its own summary, why.
 struct ChildShared {
   std::atomic<double> simulated_s{0.0};
+  /// Set by the child once its summary.json is complete on disk.
+  std::atomic<bool> result_written{false};
   char failure[1024];
 };
 static_assert(std::atomic<double>::is_always_lock_free,
               "the simulated time is shared between processes without a lock");
+static_assert(std::atomic<bool>::is_always_lock_free,
+              "the result flag is shared between processes without a lock");
 
 struct Running {
   size_t item = 0;
@@ -534,28 +541,42 @@ std::vector<RunResult> RunSuite(const std::vector<SuiteItem>& items, const Suite
     const std::string at = " at simulated t = " + sim_time(i) + " s";
     const std::string failure(shared[i].failure,
                               ::strnlen(shared[i].failure, sizeof(shared[i].failure)));
-    if (r.timed_out) {
-      records[i] = ErrorResult(items[i], "timed out after " + FormatFixedSeconds(r.timed_out_after_s) +
-                                             " s" + at + " (--run-timeout " +
-                                             FormatFixedSeconds(options.run_timeout_s) + " s)");
-    } else if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && in) {
-      try {
-        records[i] = RunResult::FromJson(nlohmann::json::parse(in), summary.string());
-      } catch (const std::exception& e) {
-        records[i] = ErrorResult(items[i], "unreadable run summary: " + std::string(e.what()) + at);
-      }
-    } else if (WIFSIGNALED(status) && stopping()) {
-      records[i] = ErrorResult(items[i], std::string("interrupted while running (SIG") +
-                                             sigabbrev_np(*stop_signal) + ")" + at);
-    } else if (WIFSIGNALED(status)) {
-      records[i] = ErrorResult(items[i], "run crashed: signal " + std::to_string(WTERMSIG(status)) +
-                                             " (" + strsignal(WTERMSIG(status)) + ")" + at);
-    } else if (!failure.empty()) {
-      records[i] = ErrorResult(items[i], "run could not write its results: " + failure + at);
-    } else {
-      records[i] = ErrorResult(items[i], "run exited with code " +
-                                             std::to_string(WEXITSTATUS(status)) +
-                                             " without a result" + at);
+    const RunEnd end =
+        ClassifyRunEnd(status, r.timed_out, stopping(),
+                       shared[i].result_written.load(std::memory_order_acquire),
+                       static_cast<bool>(in), !failure.empty());
+    switch (end) {
+      case RunEnd::kResult:
+        try {
+          records[i] = RunResult::FromJson(nlohmann::json::parse(in), summary.string());
+        } catch (const std::exception& e) {
+          records[i] =
+              ErrorResult(items[i], "unreadable run summary: " + std::string(e.what()) + at);
+        }
+        break;
+      case RunEnd::kTimedOut:
+        records[i] = ErrorResult(items[i], "timed out after " +
+                                               FormatFixedSeconds(r.timed_out_after_s) + " s" +
+                                               at + " (--run-timeout " +
+                                               FormatFixedSeconds(options.run_timeout_s) + " s)");
+        break;
+      case RunEnd::kInterrupted:
+        records[i] = ErrorResult(items[i], std::string("interrupted while running (SIG") +
+                                               sigabbrev_np(*stop_signal) + ")" + at);
+        break;
+      case RunEnd::kCrashed:
+        records[i] = ErrorResult(items[i], "run crashed: signal " +
+                                               std::to_string(WTERMSIG(status)) + " (" +
+                                               strsignal(WTERMSIG(status)) + ")" + at);
+        break;
+      case RunEnd::kCouldNotWrite:
+        records[i] = ErrorResult(items[i], "run could not write its results: " + failure + at);
+        break;
+      case RunEnd::kExitedWithoutResult:
+        records[i] = ErrorResult(items[i], "run exited with code " +
+                                               std::to_string(WEXITSTATUS(status)) +
+                                               " without a result" + at);
+        break;
     }
     done[i] = true;
     ++finished;
@@ -611,7 +632,8 @@ std::vector<RunResult> RunSuite(const std::vector<SuiteItem>& items, const Suite
           RunSettings child_settings = settings;
           child_settings.published_simulated_s = &shared[next].simulated_s;
           RunChild(items[next], folder, options, make_controller, faults, child_settings,
-                   shared[next].failure, sizeof(shared[next].failure));
+                   shared[next].result_written, shared[next].failure,
+                   sizeof(shared[next].failure));
         }
         ::close(pipe_fds[1]);
         r.log_fd = pipe_fds[0];
@@ -666,6 +688,20 @@ std::vector<RunResult> RunSuite(const std::vector<SuiteItem>& items, const Suite
     if (!done[i]) records[i] = ErrorResult(items[i], "interrupted before it ran");
   }
   return records;
+}
+
+RunEnd ClassifyRunEnd(int wait_status, bool timed_out, bool stopping, bool result_written,
+                      bool summary_present, bool failure_reported) {
+  if (timed_out) return RunEnd::kTimedOut;
+  const bool exited_cleanly = WIFEXITED(wait_status) && WEXITSTATUS(wait_status) == 0;
+  if (summary_present && (exited_cleanly || (stopping && result_written))) {
+    return RunEnd::kResult;
+  }
+  if (WIFSIGNALED(wait_status)) {
+    return stopping ? RunEnd::kInterrupted : RunEnd::kCrashed;
+  }
+  if (failure_reported) return RunEnd::kCouldNotWrite;
+  return RunEnd::kExitedWithoutResult;
 }
 
 void WriteSuiteSummary(const std::filesystem::path& out, const SuiteSummary& summary) {

@@ -140,6 +140,29 @@ RunResult EvaluateRun(const SuiteItem& item, const RunRecord& record,
                       const RunSettings& settings,
                       const std::optional<std::string>& nondeterminism = std::nullopt);
 
+/// How a run's child process ended, as the suite classifies it after
+/// waitpid: what the suite records for the run.
+enum class RunEnd {
+  kResult,               ///< its summary.json is the run's result
+  kTimedOut,             ///< killed on --run-timeout
+  kInterrupted,          ///< killed because the bench was interrupted
+  kCrashed,              ///< ended by a signal of its own
+  kCouldNotWrite,        ///< reported that it could not write its results
+  kExitedWithoutResult,  ///< exited with a non-zero code and no result
+};
+
+/// `wait_status` is waitpid's status; `timed_out`: the suite killed it on its
+/// time limit; `stopping`: the bench is being interrupted (and kills its
+/// children); `result_written`: the child finished writing its summary.json
+/// (it sets this in shared memory after the file is complete, before it
+/// exits); `summary_present`: OUT/<run>/summary.json exists; `failure_reported`:
+/// the child left a reason it could not write its results. A run that
+/// finished writing its result before an interrupt killed it keeps the
+/// result: the interrupt can reach the bench between the child's last write
+/// and its exit.
+RunEnd ClassifyRunEnd(int wait_status, bool timed_out, bool stopping, bool result_written,
+                      bool summary_present, bool failure_reported);
+
 /// Writes `summary` as OUT/summary.json (atomically: temp file + rename;
 /// throws IoError).
 void WriteSuiteSummary(const std::filesystem::path& out, const SuiteSummary& summary);
