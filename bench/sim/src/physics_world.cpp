@@ -17,6 +17,9 @@ namespace {
 // The robot's colliders are treated as rigid so that each contact's
 // compliance is exactly the environment object's (see StaticBox::material).
 constexpr double kRigidStiffness = 1e30;
+// Broadphase group of the robot's moving links (a bit Bullet's own groups,
+// btBroadphaseProxy::CollisionFilterGroups 1..32, do not use).
+constexpr int kRobotLinkFilter = 64;
 // Collision margin of boxes and cylinders (Bullet's default 4 cm would round
 // off a 2 cm chuck entirely). Spheres and capsules are exact (margin = radius).
 constexpr double kShapeMargin = 0.0005;
@@ -184,13 +187,19 @@ PhysicsWorld::PhysicsWorld(const RobotDescription& robot, const PhysicsSettings&
     collider->setRestitution(0.0);
     collider->setUserIndex(i);
     collider->setActivationState(DISABLE_DEACTIVATION);
+    // Broadphase groups (bench/README.md, "Robot"): the links never pair with
+    // each other nor with the base (self-collision is off, so such a pair
+    // could only be tested and discarded every step); each link pairs with
+    // every environment object. The base, fixed like the environment, pairs
+    // with nothing.
     if (i == 0) {
       m.world->addCollisionObject(collider.get(), btBroadphaseProxy::StaticFilter,
-                                  btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter);
+                                  btBroadphaseProxy::AllFilter ^ btBroadphaseProxy::StaticFilter ^
+                                      kRobotLinkFilter);
       mb.setBaseCollider(collider.get());
     } else {
-      m.world->addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter,
-                                  btBroadphaseProxy::AllFilter);
+      m.world->addCollisionObject(collider.get(), kRobotLinkFilter,
+                                  btBroadphaseProxy::AllFilter ^ kRobotLinkFilter);
       mb.getLink(i - 1).m_collider = collider.get();
     }
     m.link_colliders.push_back(std::move(collider));
