@@ -804,7 +804,9 @@ int main(int argc, char** argv) {
 
   Selection sel;
   std::filesystem::path run_out = "out/suite";
-  std::filesystem::path golden_dir = fb::DataRoot() / "golden";
+  // Default: the data folder's golden/, found after parsing (inside the
+  // error handling: a binary that cannot locate its data says so).
+  std::filesystem::path golden_dir;
   int jobs = 1;
   double run_timeout_s = fb::kDefaultRunTimeout_s;
   std::string trace_mode = "failed";
@@ -822,7 +824,7 @@ int main(int argc, char** argv) {
     cmd->add_option("--params", sel.params_file,
                     "JSON file {\"<controller>\": {parameters}} applied before the case's "
                     "overrides");
-    cmd->add_option("--golden", golden_dir, "golden folder");
+    cmd->add_option("--golden", golden_dir, "golden folder (default: the shipped goldens)");
     cmd->add_option("--out", run_out, "output folder");
     cmd->add_option("--jobs", jobs, "runs in parallel (processes)")->check(CLI::Range(1, 256));
     cmd->add_option("--run-timeout", run_timeout_s,
@@ -912,6 +914,11 @@ int main(int argc, char** argv) {
         }
       } else {
         shard = fb::ShardFromGtestVariables(gtest_index, gtest_total);
+      }
+      if ((*run_cmd ? run_cmd : bless_cmd)->count("--golden") == 0) {
+        golden_dir = fb::DataRoot() / "golden";
+      } else if (golden_dir.empty()) {
+        throw fb::InputError("--golden '': must name a folder");
       }
       return RunSuiteCommand(sel, run_out, jobs, golden_dir, static_cast<bool>(*bless_cmd),
                              run_timeout_s, *trace, *plot, shard);

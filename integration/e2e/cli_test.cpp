@@ -1,5 +1,6 @@
 // The command-line tool's exit codes and outputs, run as a separate process.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -64,6 +65,36 @@ TEST(Cli, UnwritableOutputFolderIsBadInputTwo) {
   const Result r = RunCli("demo --duration 0.01 --out /proc/faultbench_cannot_write");
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("/proc/faultbench_cannot_write"), std::string::npos) << r.output;
+}
+
+// A binary moved away from its data (no install prefix, no source tree
+// above it, no FAULTBENCH_DATA_DIR) names what it looked for and exits 2; it
+// used to abort (exit 134) because the default golden folder was resolved
+// before the error handling.
+TEST(Cli, ABinaryWithoutItsDataIsBadInputTwoNamingWhatItLookedFor) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("fb_cli_nodata_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "bin");
+  const std::filesystem::path exe = dir / "bin" / "faultbench";
+  std::filesystem::copy_file(FAULTBENCH_CLI, exe);
+  const std::string log = (dir / "log").string();
+  for (const std::string& args : {"run --case nominal --out " + (dir / "out").string(),
+                                 "bless --case nominal --out " + (dir / "out").string()}) {
+    const int status = std::system(("env -u FAULTBENCH_DATA_DIR " + exe.string() + " " + args +
+                                    " > " + log + " 2>&1").c_str());
+    std::ifstream in(log);
+    std::stringstream text;
+    text << in.rdbuf();
+    ASSERT_TRUE(WIFEXITED(status)) << args << ": " << text.str();
+    EXPECT_EQ(WEXITSTATUS(status), 2) << args << ": " << text.str();
+    EXPECT_NE(text.str().find("faultbench: error: cannot locate faultbench's data"),
+              std::string::npos)
+        << text.str();
+    EXPECT_NE(text.str().find("FAULTBENCH_DATA_DIR"), std::string::npos) << text.str();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Cli, VersionExitsZero) {
