@@ -98,10 +98,10 @@ struct KdlModel::Impl {
   // rotor inertia times q̈, no external wrench, q̇ = 0 in the gravity sweep),
   // so the results are bit-identical to ComputeWithSeparateSolvers
   // (kdl_fused_pass_test compares the bits, signed zeros included). M(q)
-  // comes from ChainDynParam::JntToMass itself: a transcription of it into
-  // this pass differed from the library's result in the last bits, and M
-  // feeds the controllers' kinetic energy. With `dynamics` false only the
-  // pose and the Jacobian are computed (for the IK).
+  // is KDL's composite-rigid-body pass on rigid-body rather than
+  // articulated-body inertias (see the end of Fused): equal to the last bits,
+  // not bit-identical. With `dynamics` false only the pose and the Jacobian
+  // are computed (for the IK).
   void Fused(const Vector7& q_in, const Vector7& dq_in, bool dynamics, RobotModel* out);
 
   KDL::Chain chain;
@@ -111,6 +111,7 @@ struct KdlModel::Impl {
   std::array<KDL::Frame, kNumJoints + 1> X;
   std::array<KDL::Twist, kNumJoints + 1> S, vj, v, a_c, a_g;
   std::array<KDL::Wrench, kNumJoints + 1> f_c, f_g;
+  std::array<KDL::RigidBodyInertia, kNumJoints + 1> Ic;
   // The separate KDL solvers: the reference the fused pass is checked against.
   KDL::ChainFkSolverPos_recursive fk;
   KDL::ChainJntToJacSolver jac_solver;
@@ -188,10 +189,33 @@ void KdlModel::Impl::Fused(const Vector7& q_in, const Vector7& dq_in, bool dynam
     }
     if (joint.getType() != KDL::Joint::Fixed) --k;
   }
-  // M(q): KDL's composite-rigid-body pass (see above).
-  Load(q_in);
-  FB_CHECK(dyn.JntToMass(q, mass) >= 0, "KDL mass matrix failed");
-  out->mass = mass.data;
+  // M(q): the composite-rigid-body pass of ChainDynParam::JntToMass, step
+  // for step and in its order, on this pass's segment poses and unit twists,
+  // with one difference: the composite inertias are KDL::RigidBodyInertia
+  // (mass, first moment, rotational inertia; a sum of rigid bodies is a
+  // rigid body) where KDL carries a general 6x6 ArticulatedBodyInertia. The
+  // same quantity in a fifth of the instructions; it equals KDL's to the last
+  // bits (kdl_fused_pass_test: within 1e-13 of |M|, exactly symmetric).
+  for (unsigned int i = 0; i < ns; ++i) Ic[i] = chain.getSegment(i).getInertia();
+  k = nj - 1;
+  for (int i = static_cast<int>(ns) - 1; i >= 0; --i) {
+    if (i != 0) Ic[i - 1] = Ic[i - 1] + X[i] * Ic[i];
+    const KDL::Joint& joint = chain.getSegment(i).getJoint();
+    if (joint.getType() == KDL::Joint::Fixed) continue;
+    KDL::Wrench F = Ic[i] * S[i];
+    out->mass(k, k) = KDL::dot(S[i], F) + joint.getInertia();
+    int column = k;
+    for (int l = i; l != 0;) {
+      F = X[l] * F;
+      --l;
+      if (chain.getSegment(l).getJoint().getType() != KDL::Joint::Fixed) {
+        --column;
+        out->mass(k, column) = KDL::dot(F, S[l]);
+        out->mass(column, k) = out->mass(k, column);
+      }
+    }
+    --k;
+  }
 }
 
 KdlModel::KdlModel(const RobotDescription& robot, const std::string& tip_frame,

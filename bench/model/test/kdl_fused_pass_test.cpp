@@ -1,5 +1,5 @@
 // KdlModel's fused pass against two references computed another way:
-// KDL's five separate solvers (bit for bit), and the mechanics of the chain
+// KDL's five separate solvers (bit for bit; M to rounding), and the mechanics of the chain
 // from an independent forward kinematics of the RobotDescription written here
 // with Eigen (potential and kinetic energy, finite differences).
 #include "faultbench/model/kdl_model.h"
@@ -95,7 +95,7 @@ bool SameBits(const Eigen::MatrixBase<Derived>& a, const Eigen::MatrixBase<Deriv
   return true;
 }
 
-TEST(KdlFusedPass, FusedPassIsBitIdenticalToKdlsSeparateSolvers) {
+TEST(KdlFusedPass, PoseJacobianCoriolisAndGravityAreBitIdenticalToKdlsSeparateSolvers) {
   const RobotDescription robot = Panda();
   KdlModel fused(robot, "tcp", kGravity_m_per_s2);
   KdlModel separate(robot, "tcp", kGravity_m_per_s2);
@@ -109,10 +109,35 @@ TEST(KdlFusedPass, FusedPassIsBitIdenticalToKdlsSeparateSolvers) {
     separate.ComputeWithSeparateSolvers(q, dq, &b);
     ASSERT_TRUE(SameBits(a.O_T_EE.matrix(), b.O_T_EE.matrix())) << "state " << n;
     ASSERT_TRUE(SameBits(a.O_J_EE, b.O_J_EE)) << "state " << n;
-    EXPECT_TRUE(SameBits(a.mass, b.mass)) << "state " << n;
     ASSERT_TRUE(SameBits(a.coriolis, b.coriolis)) << "state " << n;
     ASSERT_TRUE(SameBits(a.gravity, b.gravity)) << "state " << n;
   }
+}
+
+// M(q) of the fused pass (rigid-body composite inertias) against KDL's own
+// ChainDynParam::JntToMass (articulated-body inertias): the same algorithm
+// on another representation, so equal to rounding. The bound, 1e-13 of the
+// largest entry, is about 500 times the double epsilon: a wrong term (a
+// missing joint inertia, a composite taken one segment short, a transposed
+// coupling) is off by 1e-4 of |M| or more.
+TEST(KdlFusedPass, MassMatrixEqualsKdlsJntToMassToRoundingAndIsExactlySymmetric) {
+  const RobotDescription robot = Panda();
+  KdlModel fused(robot, "tcp", kGravity_m_per_s2);
+  KdlModel separate(robot, "tcp", kGravity_m_per_s2);
+  std::mt19937_64 rng(21);
+  double worst = 0.0;
+  for (int n = 0; n < 500; ++n) {
+    const Vector7 q = RandomWithinLimits(robot, rng);
+    RobotModel a, b;
+    fused.Compute(q, RandomVelocity(rng, 2.5), &a);
+    separate.ComputeWithSeparateSolvers(q, Vector7::Zero(), &b);
+    const double scale = b.mass.cwiseAbs().maxCoeff();
+    const double error = (a.mass - b.mass).cwiseAbs().maxCoeff() / scale;
+    worst = std::max(worst, error);
+    ASSERT_LT(error, 1e-13) << "state " << n << "\n" << a.mass << "\n" << b.mass;
+    ASSERT_TRUE(SameBits(a.mass, Matrix7(a.mass.transpose()))) << "state " << n;
+  }
+  std::printf("largest |M_fused - M_kdl| / max|M| over 500 states: %.2e\n", worst);
 }
 
 TEST(KdlFusedPass, OneInstanceGivesTheSameResultsInAnyCallOrder) {
@@ -130,7 +155,9 @@ TEST(KdlFusedPass, OneInstanceGivesTheSameResultsInAnyCallOrder) {
     model.ForwardKinematics(RandomWithinLimits(robot, rng));
     model.Compute(q, dq, &a);
     fresh.ComputeWithSeparateSolvers(q, dq, &b);
-    ASSERT_TRUE(SameBits(a.mass, b.mass));
+    RobotModel c;
+    fresh.Compute(q, dq, &c);
+    ASSERT_TRUE(SameBits(a.mass, c.mass));
     ASSERT_TRUE(SameBits(a.O_J_EE, b.O_J_EE));
     ASSERT_TRUE(SameBits(a.gravity, b.gravity));
     ASSERT_TRUE(SameBits(a.coriolis, b.coriolis));
