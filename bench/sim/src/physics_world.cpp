@@ -76,6 +76,7 @@ struct PhysicsWorld::Impl {
   RobotDescription robot;
   // Pose of each body's principal (Bullet link) frame in its URDF body frame.
   std::vector<Eigen::Isometry3d> body_T_com;
+  std::vector<Eigen::Isometry3d> com_T_bodies;  // body_T_com[i].inverse()
   std::vector<std::string> object_names;
   mutable btAlignedObjectArray<btQuaternion> scratch_q;
   mutable btAlignedObjectArray<btVector3> scratch_v3;
@@ -170,6 +171,9 @@ PhysicsWorld::PhysicsWorld(const RobotDescription& robot, const PhysicsSettings&
     }
   }
   mb.finalizeMultiDof();
+  for (const Eigen::Isometry3d& body_T_com : m.body_T_com) {
+    m.com_T_bodies.push_back(body_T_com.inverse());
+  }
   // Bullet's defaults would add velocity-dependent drag (0.04) to every link
   // and let bodies sleep; the bench models joint friction itself.
   mb.setLinearDamping(0.0);
@@ -403,14 +407,22 @@ void PhysicsWorld::Step(const Eigen::VectorXd& joint_torque, double dt_s) {
   }
 }
 
-Eigen::Isometry3d PhysicsWorld::FramePose(const std::string& frame) const {
+PhysicsWorld::Frame PhysicsWorld::FrameOf(const std::string& frame) const {
+  const auto& [body, body_T_frame] = impl_->robot.Frame(frame);
+  return Frame{body, body_T_frame};
+}
+
+Eigen::Isometry3d PhysicsWorld::FramePose(const Frame& frame) const {
   const Impl& m = *impl_;
-  const auto& [body, body_T_frame] = m.robot.Frame(frame);
-  if (body == 0) return body_T_frame;
+  if (frame.body == 0) return frame.body_T_frame;
   // Each link collider sits on its link's principal (COM) frame and is
   // updated by every step and by SetJointState.
-  const Eigen::Isometry3d world_T_com = FromBt(m.link_colliders[body]->getWorldTransform());
-  return world_T_com * m.body_T_com[body].inverse() * body_T_frame;
+  const Eigen::Isometry3d world_T_com = FromBt(m.link_colliders[frame.body]->getWorldTransform());
+  return world_T_com * m.com_T_bodies[frame.body] * frame.body_T_frame;
+}
+
+Eigen::Isometry3d PhysicsWorld::FramePose(const std::string& frame) const {
+  return FramePose(FrameOf(frame));
 }
 
 double PhysicsWorld::KineticEnergy() const {

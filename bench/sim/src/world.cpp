@@ -92,9 +92,11 @@ World::World(const WorldConfig& config, RobotDescription robot)
     payload_weight_n_ = config.payload_error.delta_mass_kg * config.physics.gravity_m_per_s2;
     payload_point_frame_ = Eigen::Isometry3d::Identity();
     payload_point_frame_.translation() = config.payload_error.point_m;
+    payload_frame_ = physics_->FrameOf(config.payload_error.frame);
   } else {
     physics_ = std::make_unique<PhysicsWorld>(robot_, config.physics);
   }
+  tcp_frame_ = physics_->FrameOf(config.tcp_frame);
   tool_id_ = PhysicsWorld::RobotObjectId(robot_.num_joints());
   for (const StaticBox& box : config.boxes) AddChannel(box.name, physics_->AddStaticBox(box));
   for (int i = 0; i < kNumJoints; ++i) {
@@ -157,7 +159,7 @@ void World::Step(const Vector7& tau_controller_nm) {
     const Vector7 friction = config_.friction.Torque(dq);
     friction_sum += friction;
     step_force.assign(channels_.size(), Eigen::Vector3d::Zero());
-    const Eigen::Vector3d p_tcp = physics_->FramePose(config_.tcp_frame).translation();
+    const Eigen::Vector3d p_tcp = physics_->FramePose(tcp_frame_).translation();
     // Bench-side force laws on the tool, from the state at the step start.
     for (size_t m = 0; m < force_models_.size(); ++m) {
       const AppliedForce f = force_models_[m]->Compute(*physics_, tool_id_, t_step);
@@ -173,7 +175,7 @@ void World::Step(const Vector7& tau_controller_nm) {
     work += tau_controller_nm.dot(Vector7(physics_->JointVelocities())) * dt;
 
     if (!physics_->contacts().empty()) {
-      const Eigen::Vector3d p_tcp_after = physics_->FramePose(config_.tcp_frame).translation();
+      const Eigen::Vector3d p_tcp_after = physics_->FramePose(tcp_frame_).translation();
       for (const ContactPoint& c : physics_->contacts()) {
         // Wrench on the tool (robot's last body) from anything it touches.
         Eigen::Vector3d on_tool = Eigen::Vector3d::Zero();
@@ -214,9 +216,9 @@ void World::Sense(const Vector6& wrench, const Vector7& friction_mean) {
   // weight of the mass its model lacks (about the TCP, at the sensed pose).
   Vector6 observed = wrench;
   if (config_.payload_error.delta_mass_kg != 0.0) {
-    const Eigen::Vector3d p = (physics_->FramePose(config_.payload_error.frame) *
+    const Eigen::Vector3d p = (physics_->FramePose(payload_frame_) *
                                payload_point_frame_).translation();
-    const Eigen::Vector3d p_tcp = physics_->FramePose(config_.tcp_frame).translation();
+    const Eigen::Vector3d p_tcp = physics_->FramePose(tcp_frame_).translation();
     observed.head<3>() += payload_weight_n_;
     observed.tail<3>() += (p - p_tcp).cross(payload_weight_n_);
   }

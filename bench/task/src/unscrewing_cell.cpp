@@ -13,13 +13,14 @@ namespace faultbench {
 // (cam-out, a bit slip) pushes the tip sideways while it is on the head.
 class RecessModel final : public ToolForceModel {
  public:
-  explicit RecessModel(const UnscrewingCell& cell) : cell_(cell) {}
+  RecessModel(const UnscrewingCell& cell, const PhysicsWorld::Frame& tcp)
+      : cell_(cell), tcp_(tcp) {}
   std::string name() const override { return "recess"; }
   AppliedForce Compute(const PhysicsWorld& physics, int tool, double) override {
     AppliedForce out;
     const ScrewState& screw = cell_.screw();
     if (screw.free) return out;
-    out.point_m = cell_.BitTip(physics.FramePose("tcp"));
+    out.point_m = cell_.BitTip(physics.FramePose(tcp_));
     const Eigen::Vector3d axis(cell_.params().screw_x_m, cell_.params().screw_y_m, 0.0);
     const Eigen::Vector2d offset = (out.point_m - axis).head<2>();
     const bool on_head = offset.norm() <= cell_.params().head_radius_m &&
@@ -36,6 +37,7 @@ class RecessModel final : public ToolForceModel {
 
  private:
   const UnscrewingCell& cell_;
+  const PhysicsWorld::Frame tcp_;
 };
 
 HandBody::HandBody(double effective_mass_kg, double stiffness_n_per_m, double damping_n_s_per_m)
@@ -96,8 +98,9 @@ double HandPush::ArmForce_n(double since_start_s, double body_speed_m_per_s,
 // arm law. Evaluated before every physics step.
 class HumanHand final : public ToolForceModel {
  public:
-  HumanHand(const CellParams& params, double step_dt_s)
+  HumanHand(const CellParams& params, double step_dt_s, const PhysicsWorld::Frame& flange)
       : params_(params),
+        flange_(flange),
         step_dt_s_(step_dt_s),
         body_(params.hand_body.effective_mass_kg, params.hand_body.spring_constant_n_per_m,
               params.hand_damping_n_s_per_m) {}
@@ -118,7 +121,7 @@ class HumanHand final : public ToolForceModel {
     if (phase_ == HandPhase::kIdle || phase_ == HandPhase::kDone) return out;
     const Eigen::Vector3d& d = push_.direction;
     const Eigen::Vector3d housing =
-        physics.FramePose("panda_link8") * params_.housing_point_in_flange_m;
+        physics.FramePose(flange_) * params_.housing_point_in_flange_m;
     const double surface = housing.dot(d) - params_.housing_radius_m;
     const double surface_velocity = physics.PointVelocity(tool, housing).dot(d);
     if (starting_) {
@@ -167,6 +170,7 @@ class HumanHand final : public ToolForceModel {
 
  private:
   CellParams params_;
+  PhysicsWorld::Frame flange_;  // panda_link8
   double step_dt_s_;
   HandBody body_;
   HandPush push_;
@@ -180,8 +184,8 @@ class HumanHand final : public ToolForceModel {
 // body region between the bit tip and the plate, acting at the tip.
 class PlateHand final : public ToolForceModel {
  public:
-  PlateHand(const UnscrewingCell& cell, double plate_top_z_m)
-      : cell_(cell), params_(cell.params()), plate_top_z_m_(plate_top_z_m) {}
+  PlateHand(const UnscrewingCell& cell, double plate_top_z_m, const PhysicsWorld::Frame& tcp)
+      : cell_(cell), params_(cell.params()), plate_top_z_m_(plate_top_z_m), tcp_(tcp) {}
   std::string name() const override { return "hand_plate"; }
   void Place(double thickness_m, double radius_m) {
     FB_CHECK(thickness_m > 0.0 && radius_m > 0.0,
@@ -201,7 +205,7 @@ class PlateHand final : public ToolForceModel {
   AppliedForce Compute(const PhysicsWorld& physics, int tool, double) override {
     AppliedForce out;
     if (!placed_) return out;
-    const Eigen::Vector3d tip = cell_.BitTip(physics.FramePose("tcp"));
+    const Eigen::Vector3d tip = cell_.BitTip(physics.FramePose(tcp_));
     const Eigen::Vector2d offset =
         tip.head<2>() - Eigen::Vector2d(params_.screw_x_m, params_.screw_y_m);
     const double depth_m = plate_top_z_m_ + thickness_m_ - tip.z();
@@ -228,6 +232,7 @@ class PlateHand final : public ToolForceModel {
   const UnscrewingCell& cell_;
   CellParams params_;
   double plate_top_z_m_;
+  PhysicsWorld::Frame tcp_;
   double thickness_m_ = 0.0, radius_m_ = 0.0;
   bool placed_ = false;
 };
@@ -251,12 +256,15 @@ UnscrewingCell::UnscrewingCell(World& world, const CellParams& params)
                                                   params.head_height_m, head, params.head_contact);
   world.AddChannel("head", head_id_);
   head_channel_ = world.ChannelIndex("head");
-  recess_ = static_cast<RecessModel*>(&world.AddToolForceModel(std::make_unique<RecessModel>(*this)));
+  recess_ = static_cast<RecessModel*>(&world.AddToolForceModel(
+      std::make_unique<RecessModel>(*this, world.physics().FrameOf("tcp"))));
   hand_ = static_cast<HumanHand*>(&world.AddToolForceModel(std::make_unique<HumanHand>(
-      params, world.config().control_dt_s / world.config().physics_substeps)));
+      params, world.config().control_dt_s / world.config().physics_substeps,
+      world.physics().FrameOf("panda_link8"))));
   if (params.plate_hand.enabled) {
     plate_hand_ = static_cast<PlateHand*>(
-        &world.AddToolForceModel(std::make_unique<PlateHand>(*this, plate_top_z_m())));
+        &world.AddToolForceModel(std::make_unique<PlateHand>(*this, plate_top_z_m(),
+                                                               world.physics().FrameOf("tcp"))));
   }
 }
 

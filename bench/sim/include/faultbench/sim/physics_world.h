@@ -140,7 +140,18 @@ class PhysicsWorld {
   /// Contact points of the last step.
   const std::vector<ContactPoint>& contacts() const { return contacts_; }
 
-  /// World pose of a named URDF frame at the current state.
+  /// A named URDF frame resolved once, for a pose queried every step: the
+  /// robot body it is fixed to and its pose in that body's frame.
+  struct Frame {
+    int body = 0;
+    Eigen::Isometry3d body_T_frame = Eigen::Isometry3d::Identity();
+  };
+  /// Resolves a URDF frame; throws InputError naming the known frames.
+  Frame FrameOf(const std::string& frame) const;
+  /// World pose of a resolved frame at the current state.
+  Eigen::Isometry3d FramePose(const Frame& frame) const;
+  /// World pose of a named URDF frame at the current state
+  /// (FramePose(FrameOf(frame))).
   Eigen::Isometry3d FramePose(const std::string& frame) const;
 
   /// Kinetic energy from Bullet's link velocities, Σ ½ m v² + ½ ωᵀ I ω, J.

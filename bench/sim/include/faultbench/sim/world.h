@@ -185,6 +185,8 @@ class World {
   WorldConfig config_;
   RobotDescription robot_;
   std::unique_ptr<PhysicsWorld> physics_;
+  PhysicsWorld::Frame tcp_frame_;      // config_.tcp_frame, resolved once
+  PhysicsWorld::Frame payload_frame_;  // config_.payload_error.frame (with a payload error)
   std::unique_ptr<KdlModel> kdl_;
   // Per channel: the physics object id, or -1 for a tool force model.
   std::vector<int> channel_objects_;
