@@ -33,7 +33,7 @@ void CartesianImpedance::Reset(const RobotState& /*state*/, const RobotModel& /*
 
 Command CartesianImpedance::Update(const RobotState& state, const RobotModel& model,
                                    const Reference& reference, double dt_s) {
-  CheckFiniteInputs(kName, state, model, reference, dt_s);
+  CheckFiniteInputs(kName, state, model, reference, dt_s, /*reads_coriolis=*/false);
   const SpringEvaluation spring = spring_.Evaluate(state.O_T_EE, reference.O_T_d);
   Command command;
   command.tau_nm = model.O_J_EE.transpose() * spring.O_w_K -

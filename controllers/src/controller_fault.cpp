@@ -24,7 +24,7 @@ void CheckBlock(std::string_view controller, const char* name,
 
 void CheckFiniteInputs(std::string_view controller, const RobotState& state,
                        const RobotModel& model, const Reference& reference,
-                       double dt_s) {
+                       double dt_s, bool reads_coriolis) {
   const double t = state.time_s;
   if (!std::isfinite(t)) {
     std::ostringstream out;
@@ -45,7 +45,7 @@ void CheckFiniteInputs(std::string_view controller, const RobotState& state,
   CheckBlock(controller, "model.O_T_EE", model.O_T_EE.matrix(), t);
   CheckBlock(controller, "model.O_J_EE", model.O_J_EE, t);
   CheckBlock(controller, "model.mass", model.mass, t);
-  CheckBlock(controller, "model.coriolis", model.coriolis, t);
+  if (reads_coriolis) CheckBlock(controller, "model.coriolis", model.coriolis, t);
   CheckBlock(controller, "model.gravity", model.gravity, t);
   CheckBlock(controller, "reference.O_T_d", reference.O_T_d.matrix(), t);
   CheckBlock(controller, "reference.O_F_d", reference.O_F_d, t);

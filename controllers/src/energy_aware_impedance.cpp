@@ -71,7 +71,7 @@ void EnergyAwareImpedance::Reset(const RobotState& /*state*/, const RobotModel& 
 
 Command EnergyAwareImpedance::Update(const RobotState& state, const RobotModel& model,
                                      const Reference& reference, double dt_s) {
-  CheckFiniteInputs(kName, state, model, reference, dt_s);
+  CheckFiniteInputs(kName, state, model, reference, dt_s, /*reads_coriolis=*/false);
   const Vector7& dq = state.dq;
 
   // Unscaled spring, eq. (2)-(3), and its potential.

@@ -62,7 +62,7 @@ void HybridForceImpedance::Reset(const RobotState& state, const RobotModel& /*mo
 
 Command HybridForceImpedance::Update(const RobotState& state, const RobotModel& model,
                                      const Reference& reference, double dt_s) {
-  CheckFiniteInputs(kName, state, model, reference, dt_s);
+  CheckFiniteInputs(kName, state, model, reference, dt_s, /*reads_coriolis=*/false);
   const Vector7& dq = state.dq;
 
   // Impedance part, eq. (2)-(3): constant stiffness, not tank-powered.

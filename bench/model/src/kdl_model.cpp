@@ -1,6 +1,7 @@
 #include "faultbench/model/kdl_model.h"
 
 #include <array>
+#include <limits>
 
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
@@ -102,7 +103,8 @@ struct KdlModel::Impl {
   // articulated-body inertias (see the end of Fused): equal to the last bits,
   // not bit-identical. With `dynamics` false only the pose and the Jacobian
   // are computed (for the IK).
-  void Fused(const Vector7& q_in, const Vector7& dq_in, bool dynamics, RobotModel* out);
+  void Fused(const Vector7& q_in, const Vector7& dq_in, bool dynamics, bool with_coriolis,
+             RobotModel* out);
 
   KDL::Chain chain;
   unsigned int ns;
@@ -124,7 +126,7 @@ struct KdlModel::Impl {
 };
 
 void KdlModel::Impl::Fused(const Vector7& q_in, const Vector7& dq_in, bool dynamics,
-                           RobotModel* out) {
+                           bool with_coriolis, RobotModel* out) {
   const int nj = kNumJoints;
   const KDL::Twist zero_twist = KDL::Twist::Zero();
   // Root to leaf: segment poses, unit twists, FK and the Jacobian columns
@@ -158,17 +160,18 @@ void KdlModel::Impl::Fused(const Vector7& q_in, const Vector7& dq_in, bool dynam
       const KDL::RigidBodyInertia& inertia = segment.getInertia();
       // Coriolis sweep (no gravity, q̈ = 0) and gravity sweep (q̇ = 0, q̈ = 0),
       // term by term as ChainIdSolver_RNE::CartToJnt.
-      vj[i] = X[i].M.Inverse(segment.twist(q_, qdot_));
-      if (i == 0) {
-        v[i] = vj[i];
-        a_c[i] = X[i].Inverse(zero_twist) + v[i] * vj[i];
-        a_g[i] = X[i].Inverse(ag_gravity);
-      } else {
-        v[i] = X[i].Inverse(v[i - 1]) + vj[i];
-        a_c[i] = X[i].Inverse(a_c[i - 1]) + v[i] * vj[i];
-        a_g[i] = X[i].Inverse(a_g[i - 1]);
+      if (with_coriolis) {
+        vj[i] = X[i].M.Inverse(segment.twist(q_, qdot_));
+        if (i == 0) {
+          v[i] = vj[i];
+          a_c[i] = X[i].Inverse(zero_twist) + v[i] * vj[i];
+        } else {
+          v[i] = X[i].Inverse(v[i - 1]) + vj[i];
+          a_c[i] = X[i].Inverse(a_c[i - 1]) + v[i] * vj[i];
+        }
+        f_c[i] = inertia * a_c[i] + v[i] * (inertia * v[i]);
       }
-      f_c[i] = inertia * a_c[i] + v[i] * (inertia * v[i]);
+      a_g[i] = i == 0 ? X[i].Inverse(ag_gravity) : X[i].Inverse(a_g[i - 1]);
       f_g[i] = inertia * a_g[i];
     }
     if (moving) ++j;
@@ -180,11 +183,12 @@ void KdlModel::Impl::Fused(const Vector7& q_in, const Vector7& dq_in, bool dynam
   for (int i = static_cast<int>(ns) - 1; i >= 0; --i) {
     const KDL::Joint& joint = chain.getSegment(i).getJoint();
     if (joint.getType() != KDL::Joint::Fixed) {
-      out->coriolis(k) = KDL::dot(S[i], f_c[i]);
+      out->coriolis(k) =
+          with_coriolis ? KDL::dot(S[i], f_c[i]) : std::numeric_limits<double>::quiet_NaN();
       out->gravity(k) = KDL::dot(S[i], f_g[i]);
     }
     if (i != 0) {
-      f_c[i - 1] = f_c[i - 1] + X[i] * f_c[i];
+      if (with_coriolis) f_c[i - 1] = f_c[i - 1] + X[i] * f_c[i];
       f_g[i - 1] = f_g[i - 1] + X[i] * f_g[i];
     }
     if (joint.getType() != KDL::Joint::Fixed) --k;
@@ -224,8 +228,8 @@ KdlModel::KdlModel(const RobotDescription& robot, const std::string& tip_frame,
 
 KdlModel::~KdlModel() = default;
 
-void KdlModel::Compute(const Vector7& q, const Vector7& dq, RobotModel* out) {
-  impl_->Fused(q, dq, /*dynamics=*/true, out);
+void KdlModel::Compute(const Vector7& q, const Vector7& dq, RobotModel* out, bool coriolis) {
+  impl_->Fused(q, dq, /*dynamics=*/true, coriolis, out);
 }
 
 void KdlModel::ComputeWithSeparateSolvers(const Vector7& q, const Vector7& dq,
@@ -261,7 +265,7 @@ std::optional<Vector7> KdlModel::InverseKinematics(const Eigen::Isometry3d& O_T_
   Vector7 q = seed;
   RobotModel m;
   for (int it = 0; it < kMaxIterations; ++it) {
-    impl_->Fused(q, Vector7::Zero(), /*dynamics=*/false, &m);  // pose and Jacobian only
+    impl_->Fused(q, Vector7::Zero(), /*dynamics=*/false, /*coriolis=*/false, &m);  // pose and Jacobian only
     Vector6 error;
     error.head<3>() = O_T_target.translation() - m.O_T_EE.translation();
     const Eigen::AngleAxisd rot(O_T_target.linear() * m.O_T_EE.linear().transpose());

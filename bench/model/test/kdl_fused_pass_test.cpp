@@ -140,6 +140,31 @@ TEST(KdlFusedPass, MassMatrixEqualsKdlsJntToMassToRoundingAndIsExactlySymmetric)
   std::printf("largest |M_fused - M_kdl| / max|M| over 500 states: %.2e\n", worst);
 }
 
+// Without the Coriolis sweep (a controller that does not read C·q̇) every
+// other field keeps its bits and C·q̇ is NaN, never a stale or zero value.
+TEST(KdlFusedPass, SkippingCoriolisChangesNoOtherBitAndLeavesNaN) {
+  const RobotDescription robot = Panda();
+  KdlModel with(robot, "tcp", kGravity_m_per_s2);
+  KdlModel without(robot, "tcp", kGravity_m_per_s2);
+  std::mt19937_64 rng(5);
+  for (int n = 0; n < 200; ++n) {
+    const Vector7 q = RandomWithinLimits(robot, rng);
+    const Vector7 dq = RandomVelocity(rng, 2.5);
+    RobotModel a, b;
+    with.Compute(q, dq, &a);
+    without.Compute(q, dq, &b, /*coriolis=*/false);
+    ASSERT_TRUE(SameBits(a.O_T_EE.matrix(), b.O_T_EE.matrix())) << "state " << n;
+    ASSERT_TRUE(SameBits(a.O_J_EE, b.O_J_EE)) << "state " << n;
+    ASSERT_TRUE(SameBits(a.mass, b.mass)) << "state " << n;
+    ASSERT_TRUE(SameBits(a.gravity, b.gravity)) << "state " << n;
+    ASSERT_TRUE(a.coriolis.allFinite()) << "state " << n;
+    ASSERT_TRUE(b.coriolis.array().isNaN().all()) << "state " << n << ": " << b.coriolis.transpose();
+    // The same instance switches back and forth without residue.
+    without.Compute(q, dq, &b);
+    ASSERT_TRUE(SameBits(a.coriolis, b.coriolis)) << "state " << n;
+  }
+}
+
 TEST(KdlFusedPass, OneInstanceGivesTheSameResultsInAnyCallOrder) {
   // The fused pass keeps per-segment scratch; interleaving it with the
   // separate solvers and with IK on the same instance changes nothing.

@@ -114,6 +114,11 @@ World::World(const WorldConfig& config, RobotDescription robot)
 
 World::~World() = default;
 
+void World::SetModelCoriolis(bool computed) {
+  model_coriolis_ = computed;
+  kdl_->Compute(state_.q, state_.dq, &model_, model_coriolis_);
+}
+
 int World::ChannelIndex(const std::string& name) const {
   for (size_t i = 0; i < channels_.size(); ++i) {
     if (channels_[i].name == name) return static_cast<int>(i);
@@ -209,7 +214,7 @@ void World::Sense(const Vector6& wrench, const Vector7& friction_mean) {
   state_.time_s = static_cast<double>(tick_) * config_.control_dt_s;
   state_.q = physics_->JointPositions();
   state_.dq = physics_->JointVelocities();
-  kdl_->Compute(state_.q, state_.dq, &model_);
+  kdl_->Compute(state_.q, state_.dq, &model_, model_coriolis_);
   state_.O_T_EE = model_.O_T_EE;
   true_wrench_ = wrench;
   // What the observer sees: the true wrench and, with a payload error, the

@@ -37,7 +37,7 @@ const RobotModel& SignalStage::Sense(long long tick, World& world, RobotState& s
   dq_ = sensed.dq;
   if ((channels_ & SignalFault::kJoints) == 0) return world.model();
   // The model the robot program gets is evaluated at what it senses.
-  world.kdl().Compute(sensed.q, sensed.dq, &model_);
+  world.kdl().Compute(sensed.q, sensed.dq, &model_, world.model_coriolis());
   sensed.O_T_EE = model_.O_T_EE;
   return model_;
 }

@@ -45,6 +45,8 @@ class CartesianImpedance final : public Controller {
   /// torque or telemetry value (e.g. from overflow).
   Command Update(const RobotState& state, const RobotModel& model,
                  const Reference& reference, double dt_s) override;
+  /// The law never reads C·q̇ (the bench then skips computing it).
+  bool ReadsCoriolis() const override { return false; }
 
  private:
   CartesianImpedanceParams params_;

@@ -25,10 +25,12 @@ class ControllerFault : public std::runtime_error {
 
 /// Throws ControllerFault naming the first non-finite entry of the state,
 /// model or reference (e.g. "state.dq[2] = nan"), or a dt_s that is not a
-/// finite positive number. Allocates only when throwing.
+/// finite positive number. Allocates only when throwing. model.coriolis is
+/// checked only if `reads_coriolis` (a controller that does not read it gets
+/// NaN there: Controller::ReadsCoriolis).
 void CheckFiniteInputs(std::string_view controller, const RobotState& state,
                        const RobotModel& model, const Reference& reference,
-                       double dt_s);
+                       double dt_s, bool reads_coriolis = true);
 
 /// Throws ControllerFault if an intermediate value (finite inputs can still
 /// overflow) is not finite: "<controller>: non-finite <name> = <value> at t =

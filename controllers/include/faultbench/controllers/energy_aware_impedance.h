@@ -87,6 +87,8 @@ class EnergyAwareImpedance final : public Controller {
   /// torque or telemetry value (e.g. from overflow).
   Command Update(const RobotState& state, const RobotModel& model,
                  const Reference& reference, double dt_s) override;
+  /// The law never reads C·q̇ (the bench then skips computing it).
+  bool ReadsCoriolis() const override { return false; }
 
   const EnergyAwareImpedanceParams& params() const { return params_; }
   double energy_j() const { return tank_.energy_j(); }

@@ -43,6 +43,14 @@ class Controller {
   /// `error` verdict if it does not.
   virtual Command Update(const RobotState& state, const RobotModel& model,
                          const Reference& reference, double dt_s) = 0;
+
+  /// Whether Update and Reset read RobotModel::coriolis. The bench computes
+  /// C(q, q̇)·q̇ (a Newton-Euler sweep, about 3 % of a tick) only for a
+  /// controller that does; for one that says false the field holds NaN, so
+  /// a read that was declared away poisons the torque and ends the run with
+  /// an error instead of passing on a stale or zero value. Every plugin
+  /// reads it (the C ABI always carries it); the built-in controllers do not.
+  virtual bool ReadsCoriolis() const { return true; }
 };
 
 }  // namespace faultbench

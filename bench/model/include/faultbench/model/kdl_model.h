@@ -25,13 +25,16 @@ class KdlModel {
   KdlModel(const KdlModel&) = delete;
   KdlModel& operator=(const KdlModel&) = delete;
 
-  /// Fills every field of `out` at (q, dq) in two passes over the chain: one
-  /// fused pass in which each segment pose and joint twist is evaluated once
-  /// and shared by the FK, the Jacobian and two Newton-Euler sweeps run side
-  /// by side (C(q,dq)dq without gravity, g(q) with dq = 0), and KDL's
-  /// composite-rigid-body pass for M(q). Bit-identical to
-  /// ComputeWithSeparateSolvers. Allocates nothing.
-  void Compute(const Vector7& q, const Vector7& dq, RobotModel* out);
+  /// Fills every field of `out` at (q, dq) in one fused pass over the chain:
+  /// each segment pose and joint twist is evaluated once and shared by the
+  /// FK, the Jacobian, two Newton-Euler sweeps run side by side (C(q,dq)dq
+  /// without gravity, g(q) with dq = 0) and a composite-rigid-body sweep for
+  /// M(q). FK, J, C·q̇ and g are bit-identical to ComputeWithSeparateSolvers,
+  /// M equal to rounding (bench/README.md, "Cost of a tick"). Allocates
+  /// nothing.
+  /// With `coriolis` false the C·q̇ sweep is skipped and out->coriolis is
+  /// NaN; every other field has the same bits either way.
+  void Compute(const Vector7& q, const Vector7& dq, RobotModel* out, bool coriolis = true);
 
   /// The same quantities from KDL's separate solvers
   /// (ChainFkSolverPos_recursive, ChainJntToJacSolver, ChainDynParam: five

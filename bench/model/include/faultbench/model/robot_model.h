@@ -17,7 +17,8 @@ struct RobotModel {
   Matrix6x7 O_J_EE = Matrix6x7::Zero();
   /// Joint-space mass matrix M(q), kg·m² (symmetric positive definite).
   Matrix7 mass = Matrix7::Zero();
-  /// Coriolis and centrifugal torques C(q, dq)·dq, N·m.
+  /// Coriolis and centrifugal torques C(q, dq)·dq, N·m; NaN for a
+  /// controller whose ReadsCoriolis() is false (not computed).
   Vector7 coriolis = Vector7::Zero();
   /// Gravity torques g(q), N·m: the torque that holds the arm still. The bench
   /// already applies it; controllers command torque on top of it.

@@ -178,6 +178,11 @@ class World {
   const RobotDescription& robot() const { return robot_; }
   PhysicsWorld& physics() { return *physics_; }
   KdlModel& kdl() { return *kdl_; }
+  /// Whether model() carries C(q, q̇)·q̇ (the run sets it from the
+  /// controller's ReadsCoriolis(); true until then). False: the sweep is
+  /// skipped and model().coriolis is NaN from now on.
+  void SetModelCoriolis(bool computed);
+  bool model_coriolis() const { return model_coriolis_; }
 
  private:
   void Sense(const Vector6& wrench_impulse, const Vector7& friction_mean);
@@ -185,6 +190,7 @@ class World {
   WorldConfig config_;
   RobotDescription robot_;
   std::unique_ptr<PhysicsWorld> physics_;
+  bool model_coriolis_ = true;
   PhysicsWorld::Frame tcp_frame_;      // config_.tcp_frame, resolved once
   PhysicsWorld::Frame payload_frame_;  // config_.payload_error.frame (with a payload error)
   std::unique_ptr<KdlModel> kdl_;
