@@ -1,6 +1,7 @@
 #include "faultbench/common/strict_json.h"
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -180,11 +181,19 @@ json ReadJsonFile(const std::filesystem::path& file, const std::string& what) {
   if (size > kMaxJsonFileBytes) throw InputError(too_large);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(f + ": cannot open " + what);
-  // Read at most one byte more than the limit (the file may grow meanwhile).
-  std::string text(kMaxJsonFileBytes + 1, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  // Read in blocks up to one byte more than the limit (the file may grow
+  // meanwhile), into a string sized for the file as it was: a buffer of the
+  // whole limit, zeroed, cost 16 MiB of memset and page faults per file.
+  std::string text;
+  text.reserve(static_cast<std::size_t>(size) + 1);
+  std::array<char, 64 * 1024> block;
+  while (text.size() <= kMaxJsonFileBytes) {
+    const std::size_t want = std::min(block.size(), kMaxJsonFileBytes + 1 - text.size());
+    in.read(block.data(), static_cast<std::streamsize>(want));
+    text.append(block.data(), static_cast<std::size_t>(in.gcount()));
+    if (!in) break;
+  }
   if (in.bad()) throw InputError(f + ": cannot read " + what);
-  text.resize(static_cast<std::size_t>(in.gcount()));
   if (text.size() > kMaxJsonFileBytes) throw InputError(too_large);
   return ParseJsonText(text, f);
 }
