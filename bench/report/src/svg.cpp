@@ -1,6 +1,7 @@
 #include "faultbench/report/svg.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -10,10 +11,20 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// Coordinates: "%.*f" text (std::to_chars gives the same correctly rounded
+// digits at a fraction of snprintf's cost; a plot has ~10^5 of them). A
+// finite value only; anything else keeps snprintf's spelling.
 std::string Fixed(double v, int decimals = 1) {
   char buffer[48];
-  std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, v);
-  std::string s = buffer;
+  std::string s;
+  if (std::isfinite(v) && std::abs(v) < 1e30) {
+    const std::to_chars_result r =
+        std::to_chars(buffer, buffer + sizeof(buffer), v, std::chars_format::fixed, decimals);
+    s.assign(buffer, r.ptr);
+  } else {
+    std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, v);
+    s = buffer;
+  }
   if (s == "-0.0" || s == "-0") s = s.substr(1);
   return s;
 }
