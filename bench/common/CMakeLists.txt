@@ -8,6 +8,7 @@ faultbench_add_library(common
     src/file_io.cpp
     src/format.cpp
     src/golden_tolerance_shape.cpp
+    src/large_buffer.cpp
     src/limit_violation.cpp
     src/sha256.cpp
     src/strict_json.cpp

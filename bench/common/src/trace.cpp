@@ -64,7 +64,7 @@ std::string HeaderLine(const std::vector<std::string>& columns) {
 }
 
 // Appends the CSV text of rows [begin, end) to `out`.
-void AppendRows(const std::vector<double>& values, size_t cols, size_t begin, size_t end,
+void AppendRows(std::span<const double> values, size_t cols, size_t begin, size_t end,
                 std::string* out) {
   char buffer[32];
   for (size_t i = begin * cols; i < end * cols; ++i) {

@@ -2,6 +2,7 @@
 #include "faultbench/common/trace.h"
 
 #include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -147,6 +148,50 @@ TEST(Trace, WriteCsvNamesTheFileItCannotWriteAndTheSystemsReason) {
 
 TEST(Trace, RejectsDuplicateColumns) {
   EXPECT_THROW(Trace({"a", "a"}), InternalError);
+}
+
+// A trace reserved for a long run sits in a block of its own on a 2 MiB
+// boundary (LargeBufferAllocator); its rows, CSV and fingerprint are those of
+// the same rows in a small trace grown row by row (std::allocator).
+TEST(Trace, ALargeTraceIsA2MiBAlignedBlockWithTheSameSamples) {
+  const std::vector<std::string> columns = {"t", "x", "y"};
+  Trace large(columns), small(columns);
+  const size_t rows = 200000;  // 4.8 MB
+  large.Reserve(rows);
+  for (size_t r = 0; r < rows; ++r) {
+    for (Trace* t : {&large, &small}) {
+      std::span<double> row = t->AppendRow();
+      row[0] = 0.001 * static_cast<double>(r);
+      row[1] = std::sin(0.01 * static_cast<double>(r));
+      row[2] = -1.0 / (1.0 + static_cast<double>(r));
+    }
+  }
+  EXPECT_EQ(large.num_rows(), rows);
+  EXPECT_EQ(large.Fingerprint(), small.Fingerprint());
+  EXPECT_EQ(large.at(rows - 1, 2), -1.0 / static_cast<double>(rows));
+  // A copy (RunRecord is copied) and a move keep the samples.
+  const Trace copy = large;
+  EXPECT_EQ(copy.Fingerprint(), small.Fingerprint());
+  Trace moved = std::move(large);
+  EXPECT_EQ(moved.Fingerprint(), small.Fingerprint());
+}
+
+// The allocator's own contract: large blocks aligned and writable to their
+// last byte, small ones from std::allocator.
+TEST(LargeBufferAllocator, LargeBlocksAreAlignedAndWholeSmallOnesAreOrdinary) {
+  LargeBufferAllocator<double> a;
+  for (const size_t n : {size_t{262144}, size_t{262145}, size_t{3500000}}) {
+    double* p = a.allocate(n);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(p) % kLargeBufferBytes, 0u) << n;
+    p[0] = 1.0;
+    p[n - 1] = 2.0;
+    EXPECT_EQ(p[0] + p[n - 1], 3.0);
+    a.deallocate(p, n);
+  }
+  double* q = a.allocate(16);
+  q[15] = 4.0;
+  EXPECT_EQ(q[15], 4.0);
+  a.deallocate(q, 16);
 }
 
 }  // namespace

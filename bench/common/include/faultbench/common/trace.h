@@ -9,6 +9,8 @@
 #include <string_view>
 #include <vector>
 
+#include "faultbench/common/large_buffer.h"
+
 namespace faultbench {
 
 /// Row-major table of doubles with named columns.
@@ -51,7 +53,8 @@ class Trace {
 
  private:
   std::vector<std::string> columns_;
-  std::vector<double> values_;
+  // Reserved once for the whole run (Reserve): a large block of its own.
+  std::vector<double, LargeBufferAllocator<double>> values_;
 };
 
 }  // namespace faultbench
