@@ -198,7 +198,7 @@ void KdlModel::Impl::Fused(const Vector7& q_in, const Vector7& dq_in, bool dynam
   // with one difference: the composite inertias are KDL::RigidBodyInertia
   // (mass, first moment, rotational inertia; a sum of rigid bodies is a
   // rigid body) where KDL carries a general 6x6 ArticulatedBodyInertia. The
-  // same quantity in a fifth of the instructions; it equals KDL's to the last
+  // same quantity in half the instructions; it equals KDL's to the last
   // bits (kdl_fused_pass_test: within 1e-13 of |M|, exactly symmetric).
   for (unsigned int i = 0; i < ns; ++i) Ic[i] = chain.getSegment(i).getInertia();
   k = nj - 1;
