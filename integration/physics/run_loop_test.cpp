@@ -19,13 +19,18 @@ class ScriptedController final : public Controller {
   std::function<Vector7(double)> torque = [](double) { return Vector7::Zero(); };
   double throw_at_s = -1.0;
   bool short_telemetry = false;
+  bool reads_coriolis = true;
+  // Adds model.coriolis to the torque (scaled down to stay under the limits).
+  bool uses_coriolis = false;
   std::string Name() const override { return "scripted"; }
+  bool ReadsCoriolis() const override { return reads_coriolis; }
   std::vector<std::string> TelemetryNames() const override { return {"x"}; }
   void Reset(const RobotState&, const RobotModel&) override {}
-  Command Update(const RobotState& s, const RobotModel&, const Reference&, double) override {
+  Command Update(const RobotState& s, const RobotModel& m, const Reference&, double) override {
     if (throw_at_s >= 0.0 && s.time_s >= throw_at_s) throw std::runtime_error("boom");
     Command c;
     c.tau_nm = torque(s.time_s);
+    if (uses_coriolis) c.tau_nm += 1e-3 * m.coriolis;
     if (!short_telemetry) c.telemetry = {s.time_s};
     return c;
   }
@@ -56,6 +61,31 @@ TEST(RunLoop, CompletesAndRecordsEveryTick) {
   EXPECT_EQ(out.trace.num_rows(), 500u);
   EXPECT_DOUBLE_EQ(out.simulated_s, 0.5);
   EXPECT_DOUBLE_EQ(out.trace.at(499, out.trace.ColumnIndex("ctl_x")), 0.499);
+}
+
+// A controller that declares it does not read C·q̇ gets NaN there: reading
+// it anyway poisons its torque and ends the run with an error at the first
+// tick, never a run on a zero or stale value. Declared (the default), the
+// same law runs to the end.
+TEST(RunLoop, ACoriolisReadDeclaredAwayEndsTheRunWithAnError) {
+  for (const bool declared : {true, false}) {
+    World world(ReadyWorld());
+    ScriptedController controller;
+    controller.uses_coriolis = true;
+    controller.reads_coriolis = declared;
+    HoldTask task;
+    const RunOutcome out = RunClosedLoop(world, controller, task, 0.2);
+    EXPECT_EQ(world.model_coriolis(), declared);
+    if (declared) {
+      EXPECT_EQ(out.status, RunOutcome::Status::kCompleted) << out.message;
+      EXPECT_TRUE(world.model().coriolis.allFinite());
+    } else {
+      EXPECT_EQ(out.status, RunOutcome::Status::kError);
+      EXPECT_NE(out.message.find("non-finite"), std::string::npos) << out.message;
+      EXPECT_EQ(out.trace.num_rows(), 0u) << out.message;
+      EXPECT_TRUE(world.model().coriolis.array().isNaN().all());
+    }
+  }
 }
 
 TEST(RunLoop, TorqueAboveTheEffortLimitStopsTheRunWithTheJointAndValue) {

@@ -353,7 +353,6 @@ RunRecord RunCase(const Scenario& scenario, const ControllerEntry& entry,
       BitDownPose(cell_params.screw_x_m, cell_params.screw_y_m,
                   kWorkbenchTopZ_m + cell_params.plate_size_m.z() + cell_params.head_height_m));
   World world(config, std::move(robot));
-  world.SetModelCoriolis(controller->ReadsCoriolis());
   UnscrewingCell cell(world, cell_params);
   UnscrewTask task(cell, task_params, cell.SeatedTcpPose(), config.control_dt_s);
   CellHooks hooks(cell, task, std::move(faults), settings.published_simulated_s);

@@ -122,6 +122,8 @@ RunOutcome RunClosedLoop(World& world, Controller& controller, ReferenceSource& 
     outcome.status = status;
     outcome.message = message;
   };
+  // The model carries C·q̇ only for a controller that reads it.
+  world.SetModelCoriolis(controller.ReadsCoriolis());
   try {
     controller.Reset(world.state(), world.model());
   } catch (const std::exception& e) {

@@ -178,7 +178,7 @@ class World {
   const RobotDescription& robot() const { return robot_; }
   PhysicsWorld& physics() { return *physics_; }
   KdlModel& kdl() { return *kdl_; }
-  /// Whether model() carries C(q, q̇)·q̇ (the run sets it from the
+  /// Whether model() carries C(q, q̇)·q̇ (RunClosedLoop sets it from the
   /// controller's ReadsCoriolis(); true until then). False: the sweep is
   /// skipped and model().coriolis is NaN from now on.
   void SetModelCoriolis(bool computed);
