@@ -32,6 +32,7 @@ namespace faultbench {
 namespace {
 
 using report::CheckView;
+using report::EventView;
 using report::RunView;
 using report::SuiteView;
 
@@ -306,6 +307,7 @@ class Builder {
   void RunPage(const RunData& d);
   /// Sections 1-5 of a run page, from its plot file.
   void RunPlots(const RunData& d, const PlotData& p);
+  void EventTable(const RunView& r);
   /// Section 6: every check with its formula, values and limit, and the notes.
   void CalculationTrace(const RunView& r);
   void Paper();
@@ -692,6 +694,7 @@ void Builder::RunPage(const RunData& d) {
         "Fingerprint (SHA-256 over the samples) <code>" + H(r.trace_sha256) + "</code>; " +
         Num(r.duration_s, 6) + " s simulated. Reproduce: <code class=\"cmd\">" + H(Reproduce(r)) +
         "</code></p>";
+  EventTable(r);
   if (!r.plot_written) {
     h_ += "<p class=\"note\">No plots: " + H(r.plot_not_written) + ".</p>";
   } else {
@@ -702,6 +705,26 @@ void Builder::RunPage(const RunData& d) {
     band_store_.clear();
   }
   CalculationTrace(r);
+}
+
+// Each fault that fired and each event of the task, cell and hand, with the
+// peaks over its window (to the next later event): which event the impacts
+// of a run belong to (bench/README.md, "Metrics").
+void Builder::EventTable(const RunView& r) {
+  if (r.event_metrics.empty()) return;
+  h_ += "<h3>Impacts per event</h3><table class=\"grid events\"><thead><tr><th>event</th>"
+        "<th>at</th><th>window until</th><th>impact force (true)</th><th>impact |O_F_ext|</th>"
+        "<th>peak force on the hand</th></tr></thead><tbody>";
+  for (const EventView& e : r.event_metrics) {
+    std::string what = H(e.kind) + ": " + H(e.name);
+    if (e.fault_index) what += " (fault " + std::to_string(*e.fault_index + 1) + ")";
+    if (!e.label.empty()) what += " <code>" + H(e.label) + "</code>";
+    h_ += "<tr><td>" + what + "</td><td>" + Num(e.time_s, 6) + " s</td><td>" +
+          (e.until_s ? Num(*e.until_s, 6) + " s" : "end of run") + "</td><td>" +
+          Num(e.impact_force_n) + " N</td><td>" + Num(e.impact_f_ext_n) + " N</td><td>" +
+          (e.peak_human_force_n ? Num(*e.peak_human_force_n) + " N" : "no hand") + "</td></tr>";
+  }
+  h_ += "</tbody></table>";
 }
 
 void Builder::RunPlots(const RunData& d, const PlotData& p) {

@@ -1,5 +1,6 @@
 #include "summary_reader.h"
 
+#include <cmath>
 #include <fstream>
 #include <limits>
 
@@ -143,6 +144,28 @@ RunView ReadRun(const Reader& r, const nlohmann::json& j, const std::string& p) 
   if (!faults.is_array()) r.Fail(p + "/faults", "must be an array");
   for (size_t i = 0; i < faults.size(); ++i) {
     run.fault_times_s.push_back(r.NumberOrNull(faults[i], p + "/faults/" + std::to_string(i), "fired_at_s"));
+  }
+  const nlohmann::json& event_metrics = r.Need(j, p, "event_metrics");
+  if (!event_metrics.is_array()) r.Fail(p + "/event_metrics", "must be an array");
+  for (size_t i = 0; i < event_metrics.size(); ++i) {
+    const std::string ep = p + "/event_metrics/" + std::to_string(i);
+    const nlohmann::json& e = event_metrics[i];
+    EventView v;
+    v.kind = r.String(e, ep, "kind");
+    v.name = r.String(e, ep, "name");
+    if (!r.Need(e, ep, "label").is_null()) v.label = r.String(e, ep, "label");
+    if (const std::optional<double> index = r.NumberOrNull(e, ep, "fault_index")) {
+      if (*index < 0 || *index != std::floor(*index) || *index > 1e6) {
+        r.Fail(ep + "/fault_index", "= " + e["fault_index"].dump() + ": must be an index >= 0");
+      }
+      v.fault_index = static_cast<int>(*index);
+    }
+    v.time_s = r.Number(e, ep, "time_s");
+    v.until_s = r.NumberOrNull(e, ep, "until_s");
+    v.impact_force_n = r.Number(e, ep, "impact_force_n");
+    v.impact_f_ext_n = r.Number(e, ep, "impact_f_ext_n");
+    v.peak_human_force_n = r.NumberOrNull(e, ep, "peak_human_force_n");
+    run.event_metrics.push_back(v);
   }
   const nlohmann::json& violation = r.Need(j, p, "violation");
   if (!violation.is_null()) {

@@ -34,6 +34,17 @@ struct GoldenView {
   std::vector<std::string> failures;
 };
 
+/// One entry of a run's event_metrics: a fault that fired or an event of
+/// the task, cell or hand, with the peaks over its window.
+struct EventView {
+  std::string kind, name, label;
+  std::optional<int> fault_index;
+  double time_s = 0.0;
+  std::optional<double> until_s;
+  double impact_force_n = 0.0, impact_f_ext_n = 0.0;
+  std::optional<double> peak_human_force_n;
+};
+
 struct RunView {
   std::string case_name, controller, status, message, verdict;
   std::vector<std::string> reasons;
@@ -61,6 +72,8 @@ struct RunView {
   /// Event name -> time, in the summary's order.
   std::vector<std::pair<std::string, std::optional<double>>> events;
   std::vector<std::optional<double>> fault_times_s;
+  /// The run's event_metrics, in time order.
+  std::vector<EventView> event_metrics;
   std::optional<std::string> violation;
   GoldenView golden;
   /// Where this record came from, as "<file>#/runs/<i>".

@@ -101,6 +101,13 @@ struct Folder {
         {"events", {{"engage_start_s", 0.5}, {"unscrew_start_s", nullptr}, {"contact_loss_s", nullptr},
                     {"screw_end_s", nullptr}, {"release_s", nullptr}, {"interaction_start_s", 1.0}}},
         {"faults", {{{"fired_at_s", 1.2}}}},
+        {"event_metrics",
+         {{{"kind", "task"}, {"name", "interaction_start"}, {"label", nullptr}, {"fault_index", nullptr},
+           {"time_s", 1.0}, {"until_s", 1.2}, {"impact_force_n", 0.0}, {"impact_f_ext_n", 0.0},
+           {"peak_human_force_n", 0.0}},
+          {{"kind", "fault"}, {"name", "human_push"}, {"label", "palm"}, {"fault_index", 0},
+           {"time_s", 1.2}, {"until_s", nullptr}, {"impact_force_n", 12.5}, {"impact_f_ext_n", 11.25},
+           {"peak_human_force_n", 300.0}}}},
         {"metrics", {{"peak_human_force_n", 300.0}}},
         {"checks", {Check("iso_transient_force_human", false, 300.0, 280.0, "N", 1.234),
                     Check("iso_quasi_static_force_human", true, 25.0, 140.0, "N", nullptr),
@@ -456,6 +463,13 @@ TEST(Report, AFailingRunShowsItsDecidingWindowAndFirstOutOfBandSignal) {
   // The contact table has a quasi-static pressure column, filled per channel.
   EXPECT_NE(html.find("<th>quasi-static force</th><th>quasi-static pressure</th>"), std::string::npos);
   EXPECT_NE(html.find(">4 N/cm^2<br><small>limit 260"), std::string::npos);
+  // The impacts per event: each fault and task event with its window.
+  EXPECT_NE(html.find("<h3>Impacts per event</h3>"), std::string::npos);
+  EXPECT_NE(html.find("<tr><td>task: interaction_start</td><td>1 s</td><td>1.2 s</td><td>0 N</td>"),
+            std::string::npos);
+  EXPECT_NE(html.find("<tr><td>fault: human_push (fault 1) <code>palm</code></td><td>1.2 s</td>"
+                      "<td>end of run</td><td>12.5 N</td><td>11.25 N</td><td>300 N</td></tr>"),
+            std::string::npos);
   EXPECT_EQ(html.find("<script"), std::string::npos);
   EXPECT_EQ(html.find("http://"), html.find("http://www.w3.org/2000/svg"));  // no other URL
   const std::string md = ReadAll(r.markdown);
