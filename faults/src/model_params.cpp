@@ -1,6 +1,7 @@
 #include "faultbench/faults/model_params.h"
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "faultbench/common/error.h"
@@ -43,9 +44,15 @@ void Read(const json& value, const std::string& location, const std::string& pre
       Read(r.Get(key), r.Location(key), pointer, scenario, out);
       continue;
     }
+    const std::string kind = spec->integer ? "a whole number" : "a number";
     const double v = r.NumberIn(key, spec->range,
-                                "must be a number in " + spec->range.ToString() + " (" +
+                                "must be " + kind + " in " + spec->range.ToString() + " (" +
                                     spec->unit + "): " + spec->why);
+    if (spec->integer && v != std::floor(v)) {
+      ThrowBadValue(r.Location(key), r.Get(key),
+                    "must be " + kind + " in " + spec->range.ToString() + " (" + spec->unit +
+                        "): " + spec->why);
+    }
     if (!spec->requires_fault.empty() &&
         std::none_of(scenario.faults.begin(), scenario.faults.end(),
                      [&](const FaultSpec& f) { return f.type == spec->requires_fault; })) {

@@ -47,7 +47,8 @@ TEST(ModelParams, ACaseWithoutModelSetsNothing) {
 
 TEST(ModelParams, EveryKeyTakesItsBoundsAndIsStored) {
   for (const ModelParamSpec& spec : ModelParamSpecs()) {
-    for (double v : {spec.range.lo, spec.range.hi, 0.5 * (spec.range.lo + spec.range.hi)}) {
+    const double mid = 0.5 * (spec.range.lo + spec.range.hi);
+    for (double v : {spec.range.lo, spec.range.hi, spec.integer ? std::floor(mid) : mid}) {
       if (v == spec.range.lo && !spec.range.lo_closed) continue;
       if (v == spec.range.hi && !spec.range.hi_closed) continue;
       json doc = WithModel(At(spec.pointer, v));
@@ -78,8 +79,9 @@ TEST(ModelParams, OutOfRangeNamesFilePointerValueRangeUnitAndWhy) {
             "1/s)");
   // Every key, just outside each end and of the wrong type.
   for (const ModelParamSpec& spec : ModelParamSpecs()) {
-    const std::string allowed = "must be a number in " + spec.range.ToString() + " (" + spec.unit +
-                                "): " + spec.why;
+    const std::string allowed = std::string(spec.integer ? "must be a whole number in "
+                                                         : "must be a number in ") +
+                                spec.range.ToString() + " (" + spec.unit + "): " + spec.why;
     const double below = spec.range.lo_closed ? spec.range.lo - 1e-9 * std::max(1.0, spec.range.lo)
                                               : spec.range.lo;
     const double above = spec.range.hi_closed ? spec.range.hi + 1e-9 * spec.range.hi : spec.range.hi;
@@ -91,9 +93,24 @@ TEST(ModelParams, OutOfRangeNamesFilePointerValueRangeUnitAndWhy) {
   }
 }
 
+// A count takes whole numbers only: 20.5 ticks is bad input, named with the
+// range and the reason, not rounded.
+TEST(ModelParams, TheReflexCountTakesWholeNumbersOnly) {
+  const std::string message =
+      ": must be a whole number in [1, 1000] (ticks): a count of 1 ms control ticks: at least "
+      "one; above 1000 (a second without commands) no robot keeps moving";
+  EXPECT_EQ(LoadError(WithModel(At("/robot/communication_reflex_ticks", 20.5))),
+            "x.json: /model/robot/communication_reflex_ticks = 20.5" + message);
+  EXPECT_EQ(LoadError(WithModel(At("/robot/communication_reflex_ticks", 0))),
+            "x.json: /model/robot/communication_reflex_ticks = 0" + message);
+  EXPECT_EQ(Parse(WithModel(At("/robot/communication_reflex_ticks", 5)).dump())
+                .model.at("/robot/communication_reflex_ticks"),
+            5.0);
+}
+
 TEST(ModelParams, UnknownKeysAreRejectedAtEveryLevelNamingTheAllowedOnes) {
   EXPECT_EQ(LoadError(WithModel({{"contacts", json::object()}})),
-            "x.json: /model/contacts = {}: unknown key; allowed: contact, estimator, task, push");
+            "x.json: /model/contacts = {}: unknown key; allowed: contact, estimator, robot, task, push");
   EXPECT_EQ(LoadError(WithModel({{"contact", {{"screw", json::object()}}}})),
             "x.json: /model/contact/screw = {}: unknown key; allowed: plate, head, bench, hand, "
             "hand_plate");
@@ -210,7 +227,7 @@ TEST(ModelParams, CaseSchemaAgreesInKeysBoundsAndDefaults) {
   Defaults d;
   for (const ModelParamSpec& spec : ModelParamSpecs()) {
     const json& leaf = SchemaLeaf(model, spec.pointer);
-    EXPECT_EQ(leaf["type"], "number") << spec.pointer;
+    EXPECT_EQ(leaf["type"], spec.integer ? "integer" : "number") << spec.pointer;
     const char* lo = spec.range.lo_closed ? "minimum" : "exclusiveMinimum";
     const char* hi = spec.range.hi_closed ? "maximum" : "exclusiveMaximum";
     EXPECT_EQ(leaf.value(lo, json()).get<double>(), spec.range.lo) << spec.pointer;
@@ -251,7 +268,7 @@ TEST(ModelParams, SummarySchemaListsEveryKeyAsRequired) {
         << spec.pointer;
     const json& leaf = SchemaLeaf(model, spec.pointer);
     const json expected = spec.requires_fault.empty()
-                              ? json{{"type", "number"}}
+                              ? json{{"type", spec.integer ? "integer" : "number"}}
                               : json{{"anyOf", {{{"type", "number"}}, {{"type", "null"}}}}};
     EXPECT_EQ(leaf, expected) << spec.pointer;
   }

@@ -61,11 +61,13 @@ class Recorder final : public Controller {
 };
 
 RunRecord RunText(const json& faults, double duration_s,
-                  const std::string& controller = "cartesian_impedance") {
-  const json doc = {{"name", "signal_test"},
-                    {"description", "signal fault test"},
-                    {"duration_s", duration_s},
-                    {"faults", faults}};
+                  const std::string& controller = "cartesian_impedance",
+                  const json& model = json::object()) {
+  json doc = {{"name", "signal_test"},
+              {"description", "signal fault test"},
+              {"duration_s", duration_s},
+              {"faults", faults}};
+  if (!model.empty()) doc["model"] = model;
   RunSettings settings;
   const Scenario scenario =
       ParseScenario(doc.dump(), "signal_test.json", BuiltinFaults(), settings.cell, settings.task);
@@ -196,6 +198,30 @@ TEST(SignalFaults, CommunicationReflexFiresAtExactlyNConsecutiveMissedTicks) {
             "communication reflex at t = 0.22 s: the robot received no new command on 20 "
             "consecutive ticks (the reflex stops the motion after 20; last command applied from "
             "the tick at t = 0.2 s)");
+}
+
+// The case key sets the count: with 5, a burst of 5 lost commands stops the
+// run at its fifth tick, a burst of 4 does not; the run records the count.
+TEST(SignalFaults, TheReflexCountIsACaseKey) {
+  const json model = {{"robot", {{"communication_reflex_ticks", 5}}}};
+  auto burst = [&](int ticks) {
+    return RunText({{{"type", "missed_ticks"},
+                     {"trigger", {{"time_s", 0.2}}},
+                     {"params", {{"burst_ticks", ticks}}}}},
+                   0.3, "cartesian_impedance", model);
+  };
+  const RunRecord below = burst(4);
+  EXPECT_EQ(below.outcome.status, RunOutcome::Status::kCompleted) << below.outcome.message;
+  EXPECT_EQ(below.model["robot"]["communication_reflex_ticks"], 5.0);
+  const RunRecord at = burst(5);
+  ASSERT_EQ(at.outcome.status, RunOutcome::Status::kReflexStop);
+  EXPECT_EQ(at.outcome.trace.num_rows(), 205u);
+  EXPECT_EQ(at.outcome.message,
+            "communication reflex at t = 0.205 s: the robot received no new command on 5 "
+            "consecutive ticks (the reflex stops the motion after 5; last command applied from "
+            "the tick at t = 0.2 s)");
+  // The default run records the default.
+  EXPECT_EQ(RunText(json::array(), 0.01).model["robot"]["communication_reflex_ticks"], 20.0);
 }
 
 TEST(SignalFaults, JitterNeverReordersAndAppliesTheNewestArrived) {

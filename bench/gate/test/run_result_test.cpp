@@ -108,6 +108,7 @@ RunResult Judged() {
       "hand": {"stiffness_n_per_m": null, "damping_n_s_per_m": null, "effective_mass_kg": null},
       "hand_plate": {"stiffness_n_per_m": null, "damping_n_s_per_m": null}},
     "estimator": {"bandwidth_per_s": 12.5},
+    "robot": {"communication_reflex_ticks": 20},
     "task": {"engage_force_n": 15.0, "engage_speed_m_per_s": 0.003,
              "engage_force_rate_n_per_s": 5.0, "force_feedback_gain_m_per_n_s": 0.0005},
     "push": {"ramp_up_s": null, "stall_force_fraction": null}})");

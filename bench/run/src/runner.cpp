@@ -359,7 +359,8 @@ RunRecord RunCase(const Scenario& scenario, const ControllerEntry& entry,
   // The signal path exists only for a case with sensor or timing faults.
   std::optional<SignalStage> signals;
   if (std::vector<SignalFault*> s = SignalFaults(hooks.faults()); !s.empty()) {
-    signals.emplace(std::move(s), config.control_dt_s);
+    signals.emplace(std::move(s), config.control_dt_s,
+                    static_cast<int>(config.communication_reflex_ticks));
   }
   record.outcome = RunClosedLoop(world, *controller, task, scenario.duration_s, &hooks,
                                  signals ? &*signals : nullptr);

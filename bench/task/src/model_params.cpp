@@ -111,6 +111,17 @@ std::vector<ModelParamSpec> MakeSpecs() {
                    "",
                    [](ModelTargets& t) -> double& { return t.world.wrench_observer_gain_per_s; }});
 
+  specs.push_back({"/robot/communication_reflex_ticks", "ticks", Interval::Closed(1.0, 1000.0),
+                   "a count of 1 ms control ticks: at least one; above 1000 (a second without "
+                   "commands) no robot keeps moving",
+                   "consecutive ticks without a new command after which the robot's "
+                   "communication reflex stops the run; acts only in a case with a command-link "
+                   "fault (control_latency, missed_ticks, control_jitter), where commands can "
+                   "fail to arrive (default 20)",
+                   "",
+                   [](ModelTargets& t) -> double& { return t.world.communication_reflex_ticks; },
+                   /*integer=*/true});
+
   specs.push_back({"/task/engage_force_n", "N", Interval::OpenClosed(5.0, 100.0),
                    "at or below the contact-loss detector's 5 N the task would detect a loss as "
                    "soon as it starts unscrewing; 100 N is ten times the screw's 10 N engage "
@@ -195,8 +206,11 @@ nlohmann::json EffectiveModelJson(ModelTargets targets, const Scenario& scenario
   nlohmann::json out = nlohmann::json::object();
   for (const ModelParamSpec& spec : ModelParamSpecs()) {
     const bool present = spec.requires_fault.empty() || HasFault(scenario, spec.requires_fault);
+    const double value = spec.field(targets);
     out[nlohmann::json::json_pointer(spec.pointer)] =
-        present ? nlohmann::json(spec.field(targets)) : nlohmann::json(nullptr);
+        !present       ? nlohmann::json(nullptr)
+        : spec.integer ? nlohmann::json(static_cast<long long>(value))
+                       : nlohmann::json(value);
   }
   return out;
 }

@@ -61,6 +61,15 @@ struct PayloadError {
 RobotDescription WithPayloadError(const RobotDescription& robot, const PayloadError& error);
 
 /// Everything that defines a World. Fixed for a run.
+/// Default of the robot's communication reflex (WorldConfig::
+/// communication_reflex_ticks; case key /model/robot/communication_reflex_ticks):
+/// the run stops when the robot has received no new command on this many
+/// consecutive ticks. libfranka's documentation does not state the robot's
+/// count; Polymetis' troubleshooting notes (facebookresearch/fairo) give 20
+/// consecutive missed commands for the Panda's
+/// communication_constraints_violation.
+inline constexpr int kDefaultCommunicationReflexTicks = 20;
+
 struct WorldConfig {
   /// The robot URDF (default: DefaultUrdfPath(), DataFile("urdf/panda_drill.urdf")).
   std::filesystem::path urdf_path;
@@ -83,6 +92,12 @@ struct WorldConfig {
   /// (100 1/s = 15.9 Hz, within the 50-200 1/s used with torque-sensing arms).
   /// 0 = no estimator: the robot senses the true wrench.
   double wrench_observer_gain_per_s = 100.0;
+  /// Consecutive ticks without a new command after which the robot's
+  /// communication reflex stops the run (a whole number >= 1, held as a
+  /// double for the modelling-parameter table). Acts only through the signal
+  /// stage, i.e. in a case with a command-link fault; without one every
+  /// command arrives on its tick.
+  double communication_reflex_ticks = kDefaultCommunicationReflexTicks;
   /// Apply g(q) as the real robot does internally. Off only in tests.
   bool gravity_compensation = true;
   /// The real tool's mass error against the model (none by default).

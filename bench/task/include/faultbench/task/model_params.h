@@ -53,6 +53,8 @@ struct ModelParamSpec {
   std::string requires_fault;
   /// The field the key sets.
   std::function<double&(ModelTargets&)> field;
+  /// Only whole numbers are allowed (a count).
+  bool integer = false;
 };
 
 /// Every key, in document order (contact bodies, estimator, task, push).

@@ -66,14 +66,6 @@ class SignalFault : public FaultInjector {
   double duration_s_;
 };
 
-/// Default of SignalStage's communication reflex: the run stops when the
-/// robot has received no new command on this many consecutive ticks. A bench
-/// parameter: libfranka's documentation does not state the robot's count;
-/// Polymetis' troubleshooting notes (facebookresearch/fairo) give 20
-/// consecutive missed commands for the Panda's
-/// communication_constraints_violation.
-inline constexpr int kDefaultCommunicationReflexTicks = 20;
-
 /// The one signal stage: applies the case's signal faults, in the case's
 /// order, to the sensed state and to the command link. Built only for a
 /// case with signal faults; the faults are owned by the TickHooks that
